@@ -169,18 +169,8 @@ const SweepCell* SweepResult::baselineFor(int delays) const {
 }
 
 Improvement SweepResult::improvementOf(const SweepCell& cell) const {
-    Improvement out;
     const SweepCell* base = cell.baseline ? nullptr : baselineFor(cell.delays);
-    if (!base)
-        return out;
-    const auto relative = [](const std::optional<double>& ssm, const std::optional<double>& v) {
-        if (!ssm || !v || !(*ssm > 0.0))
-            return std::optional<double>();
-        return std::optional<double>((*ssm - *v) / *ssm);
-    };
-    out.train = relative(base->outcome.train.nrmse, cell.outcome.train.nrmse);
-    out.test = relative(base->outcome.test.nrmse, cell.outcome.test.nrmse);
-    return out;
+    return base ? improvementOverSsm(base->outcome, cell.outcome) : Improvement{};
 }
 
 const SweepCell* SweepResult::bestOf(const std::string& basis, const std::string& model,

@@ -5,6 +5,7 @@
 /// validation hold-out, every cell refit on all training data, and the SSM baseline.
 #include "koopman/data/Session.h"
 #include "koopman/evaluation/FitRunner.h"
+#include "koopman/evaluation/Improvement.h"
 #include "koopman/models/ModelConfig.h"
 
 #include <nlohmann/json.hpp>
@@ -58,12 +59,6 @@ struct SweepCell {
     /// The validation NRMSE that ranks the cell; null when the validation fit was refused,
     /// failed, diverged or has no NRMSE (such a cell never wins).
     [[nodiscard]] std::optional<double> validationNrmse() const;
-};
-
-/// @brief Improvement over the SSM, (NRMSE_SSM − NRMSE) / NRMSE_SSM (METHOD.md §7).
-struct Improvement {
-    std::optional<double> train;
-    std::optional<double> test;
 };
 
 /// @brief Everything a sweep produced, in a fixed cell order (independent of `jobs`):

@@ -109,7 +109,7 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
     connect(plots_, &PlotsPanel::errorOccurred, log_, &LogPanel::warning);
     connect(results_, &ResultsPanel::selectionChanged, this, [this] {
         if (const ResultEntry* e = results_->selected(); e && session_->hasSession())
-            plots_->showEntry(*e, session_->session());
+            plots_->showEntry(*e, session_->sharedSession());
     });
     connect(runner_, &JobRunner::started, this, [this](quint64, const QString& what) {
         cancel_->setEnabled(true);
@@ -262,7 +262,7 @@ void MainWindow::runFit() {
         showStatus(tr("Open a session first."), true);
         return;
     }
-    runner_->startFit(session_->session(), setup_->fitRequest());
+    runner_->startFit(session_->sharedSession(), setup_->fitRequest());
 }
 
 void MainWindow::runSweep() {
@@ -270,7 +270,7 @@ void MainWindow::runSweep() {
         showStatus(tr("Open a session first."), true);
         return;
     }
-    runner_->startSweep(session_->session(), setup_->sweepRequest());
+    runner_->startSweep(session_->sharedSession(), setup_->sweepRequest());
 }
 
 void MainWindow::cancelJob() { runner_->cancel(); }

@@ -2,120 +2,71 @@
 
 #include "registry/PluginRegistry.h"
 
-#include <QMetaObject>
+#include <QThread>
 
 #include <algorithm>
-#include <exception>
 
 namespace kw {
 
 JobRunner::JobRunner(const PluginRegistry& registry, int sweepThreads, QObject* parent)
     : QObject(parent), registry_(registry),
-      sweepThreads_(sweepThreads > 0
-                        ? sweepThreads
-                        : std::max(1, int(std::thread::hardware_concurrency()) - 1)) {
+      sweepThreads_(sweepThreads > 0 ? sweepThreads : std::max(1, QThread::idealThreadCount() - 1)),
+      slot_(this) {
     qRegisterMetaType<std::shared_ptr<const koopman::FitOutcome>>();
     qRegisterMetaType<std::shared_ptr<const koopman::SweepResult>>();
+    connect(&slot_, &JobSlot::finished, this, &JobRunner::idle);
 }
 
-JobRunner::~JobRunner() {
-    if (cancel_)
-        cancel_->store(true);
-    joinWorker();
-}
+JobRunner::~JobRunner() = default; // the slot cancels and waits for its workers
 
-void JobRunner::joinWorker() {
-    if (worker_.joinable())
-        worker_.join();
-    for (std::thread& t : retired_)
-        if (t.joinable())
-            t.join();
-    retired_.clear();
+JobSlot::Failure JobRunner::reportFailure() {
+    return [this](quint64 g, const QString& message) { emit failed(g, message); };
 }
 
 void JobRunner::cancel() {
-    if (!busy_ || !cancel_)
+    const quint64 g = slot_.generation();
+    if (!slot_.cancel())
         return;
-    cancel_->store(true);
-    const quint64 g = generation_;
-    ++generation_; // whatever the cancelled job still delivers is now stale
-    busy_ = false;
     emit cancelled(g);
     emit idle();
 }
 
-void JobRunner::deliver(quint64 generation, std::function<void()> emitter) {
-    // Runs on the runner's thread (queued): drops what a superseded job delivers.
-    QMetaObject::invokeMethod(
-        this,
-        [this, generation, emitter = std::move(emitter)]() {
-            if (generation != generation_)
-                return;
-            busy_ = false;
-            emitter();
-            emit idle();
+quint64 JobRunner::startFit(std::shared_ptr<const koopman::Session> session,
+                            koopman::FitRequest request) {
+    const koopman::PluginLookup lookup = registry_.lookup();
+    const quint64 g = slot_.start(
+        [this, session = std::move(session), request = std::move(request),
+         lookup](const JobContext& job) -> JobSlot::Delivery {
+            auto outcome = std::make_shared<const koopman::FitOutcome>(
+                koopman::runFit(*session, request, lookup, nullptr, job.cancel));
+            return [this, g = job.generation, outcome]() { emit fitFinished(g, outcome); };
         },
-        Qt::QueuedConnection);
-}
-
-template <typename Work> quint64 JobRunner::launch(const QString& what, Work work) {
-    if (cancel_)
-        cancel_->store(true);
-    // The previous worker was told to stop; it finishes its current block or cell on its own
-    // and is joined later, so the GUI thread never waits for it here.
-    if (worker_.joinable())
-        retired_.push_back(std::move(worker_));
-    cancel_ = std::make_shared<std::atomic<bool>>(false);
-    const quint64 g = ++generation_;
-    busy_ = true;
-    emit started(g, what);
-    worker_ = std::thread([this, g, flag = cancel_, work = std::move(work)]() mutable {
-        try {
-            work(g, flag.get());
-        } catch (const std::exception& e) {
-            const QString message = QString::fromStdString(e.what());
-            deliver(g, [this, g, message]() { emit failed(g, message); });
-        } catch (...) {
-            deliver(g, [this, g]() { emit failed(g, tr("unknown error in a worker thread")); });
-        }
-    });
+        reportFailure());
+    emit started(g, tr("fit"));
     return g;
 }
 
-quint64 JobRunner::startFit(koopman::Session session, koopman::FitRequest request) {
-    const koopman::PluginLookup lookup = registry_.lookup();
-    return launch(tr("fit"), [this, session = std::move(session), request = std::move(request),
-                              lookup](quint64 g, const std::atomic<bool>* flag) {
-        auto outcome = std::make_shared<const koopman::FitOutcome>(
-            koopman::runFit(session, request, lookup, nullptr, flag));
-        if (flag->load())
-            return;
-        deliver(g, [this, g, outcome]() { emit fitFinished(g, outcome); });
-    });
-}
-
-quint64 JobRunner::startSweep(koopman::Session session, koopman::SweepRequest request) {
+quint64 JobRunner::startSweep(std::shared_ptr<const koopman::Session> session,
+                              koopman::SweepRequest request) {
     if (request.jobs <= 0)
         request.jobs = sweepThreads_;
     const koopman::PluginLookup lookup = registry_.lookup();
-    return launch(tr("sweep"), [this, session = std::move(session), request = std::move(request),
-                                lookup](quint64 g, const std::atomic<bool>* flag) {
-        auto onProgress = [this, g](int done, int total, const std::string& label) {
-            const QString text = QString::fromStdString(label);
-            QMetaObject::invokeMethod(
-                this,
-                [this, g, done, total, text]() {
-                    if (g == generation_)
-                        emit progress(g, done, total, text);
-                },
-                Qt::QueuedConnection);
-        };
-        auto result = std::make_shared<const koopman::SweepResult>(
-            koopman::runSweep(session, request, lookup, onProgress, flag));
-        if (flag->load())
-            return;
-        deliver(g, [this, g, result]() { emit sweepFinished(g, result); });
-    });
+    const quint64 g = slot_.start(
+        [this, session = std::move(session), request = std::move(request),
+         lookup](const JobContext& job) -> JobSlot::Delivery {
+            auto onProgress = [this, job](int done, int total, const std::string& label) {
+                const QString text = QString::fromStdString(label);
+                job.post([this, g = job.generation, done, total, text]() {
+                    emit progress(g, done, total, text);
+                });
+            };
+            auto result = std::make_shared<const koopman::SweepResult>(
+                koopman::runSweep(*session, request, lookup, onProgress, job.cancel));
+            return [this, g = job.generation, result]() { emit sweepFinished(g, result); };
+        },
+        reportFailure());
+    emit started(g, tr("sweep"));
+    return g;
 }
 
 } // namespace kw

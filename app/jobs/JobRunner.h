@@ -1,7 +1,8 @@
 #pragma once
 /// @file JobRunner.h
-/// @brief Runs fits and sweeps on worker threads and hands their outcomes back on the thread
-/// that owns the runner (the GUI thread), newest job only.
+/// @brief Runs fits and sweeps off the GUI thread (through a JobSlot) and hands their
+/// outcomes back on the thread that owns the runner (the GUI thread), newest job only.
+#include "jobs/JobSlot.h"
 #include "koopman/data/Session.h"
 #include "koopman/evaluation/FitRunner.h"
 #include "koopman/evaluation/Sweep.h"
@@ -9,10 +10,7 @@
 #include <QObject>
 #include <QString>
 
-#include <atomic>
 #include <memory>
-#include <thread>
-#include <vector>
 
 namespace kw {
 
@@ -22,8 +20,9 @@ class PluginRegistry;
 /// one, and whatever a cancelled or superseded job still delivers is dropped, so a stale
 /// result never reaches the window.
 ///
-/// The worker never touches a widget: it gets copies of the session and the request, reports
-/// progress through queued signals, and its outcome arrives as a shared_ptr to const.
+/// The worker never touches a widget: it shares the (immutable) session, gets a copy of the
+/// request, reports progress through queued calls, and its outcome arrives as a shared_ptr to
+/// const.
 class JobRunner : public QObject {
     Q_OBJECT
 public:
@@ -32,14 +31,15 @@ public:
                        QObject* parent = nullptr);
     ~JobRunner() override;
 
-    /// Starts a fit; returns its generation.
-    quint64 startFit(koopman::Session session, koopman::FitRequest request);
+    /// Starts a fit on `session` (shared, never copied); returns its generation.
+    quint64 startFit(std::shared_ptr<const koopman::Session> session, koopman::FitRequest request);
     /// Starts a sweep; request.jobs is set to the runner's thread count when 0.
-    quint64 startSweep(koopman::Session session, koopman::SweepRequest request);
+    quint64 startSweep(std::shared_ptr<const koopman::Session> session,
+                       koopman::SweepRequest request);
     /// Asks the running job to stop; its outcome (if any) is dropped.
     void cancel();
-    [[nodiscard]] bool isBusy() const { return busy_; }
-    [[nodiscard]] quint64 generation() const { return generation_; }
+    [[nodiscard]] bool isBusy() const { return slot_.isBusy(); }
+    [[nodiscard]] quint64 generation() const { return slot_.generation(); }
     [[nodiscard]] int sweepThreads() const { return sweepThreads_; }
 
 signals:
@@ -52,17 +52,11 @@ signals:
     void idle();
 
 private:
-    template <typename Work> quint64 launch(const QString& what, Work work);
-    void joinWorker();
-    void deliver(quint64 generation, std::function<void()> emitter);
+    [[nodiscard]] JobSlot::Failure reportFailure();
 
     const PluginRegistry& registry_;
     int sweepThreads_;
-    quint64 generation_ = 0;
-    bool busy_ = false;
-    std::shared_ptr<std::atomic<bool>> cancel_;
-    std::thread worker_;
-    std::vector<std::thread> retired_; ///< cancelled workers still finishing their last cell
+    JobSlot slot_;
 };
 
 } // namespace kw

@@ -84,7 +84,7 @@ void writeFigures(ReportFiles& files, const koopman::SweepResult& result,
     }
     for (const koopman::SweepCell* cell : traceCells(result)) {
         try {
-            fillTracePlot(&plot, computeTestTraces(*cell, session));
+            fillTracePlot(&plot, computeTraces(*cell, session, koopman::PartRole::Test));
         } catch (const koopman::InputError& e) {
             files.warnings.push_back(e.what());
             continue;

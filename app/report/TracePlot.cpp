@@ -4,18 +4,13 @@
 #include "report/SweepTables.h"
 
 #include "koopman/Error.h"
-#include "koopman/data/Part.h"
+#include "koopman/evaluation/Traces.h"
 
 #include <qcustomplot.h>
-
-#include <cmath>
-#include <limits>
 
 namespace kw {
 
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 QString axisLabel(const koopman::Channel& c) {
     const QString name = QString::fromStdString(c.name);
@@ -24,7 +19,9 @@ QString axisLabel(const koopman::Channel& c) {
                                                  QString::fromStdString(c.unit));
 }
 
-QString cellTitle(const koopman::SweepCell& cell) {
+// "KLM (monomial, ρ = 3, d = 1): test NRMSE 0.081", with the modeling score on the
+// training parts.
+QString cellTitle(const koopman::SweepCell& cell, koopman::PartRole role) {
     QString what = QString::fromStdString(modelDisplayName(cell.model));
     if (cell.baseline)
         what += QString(" (d = %1)").arg(cell.delays);
@@ -33,65 +30,40 @@ QString cellTitle(const koopman::SweepCell& cell) {
                     .arg(QString::fromStdString(cell.basis))
                     .arg(cell.degree)
                     .arg(cell.delays);
-    const auto& test = cell.outcome.test;
-    if (test.status == koopman::FitStatus::Ok && test.nrmse)
-        return what + QString(": test NRMSE %1").arg(*test.nrmse, 0, 'g', 4);
-    return what + ": test " + QString::fromStdString(koopman::toString(test.status));
+    const bool test = role == koopman::PartRole::Test;
+    const QString set = test ? QString("test") : QString("modeling");
+    const koopman::PartSetScore& score = test ? cell.outcome.test : cell.outcome.train;
+    if (score.status == koopman::FitStatus::Ok && score.nrmse)
+        return what + QString(": %1 NRMSE %2").arg(set).arg(*score.nrmse, 0, 'g', 4);
+    return what + ": " + set + " " + QString::fromStdString(koopman::toString(score.status));
+}
+
+QVector<double> toQVector(const std::vector<double>& v) {
+    return QVector<double>(v.begin(), v.end());
 }
 
 } // namespace
 
-TraceSet computeTestTraces(const koopman::SweepCell& cell, const koopman::Session& session) {
+TraceSet computeTraces(const koopman::SweepCell& cell, const koopman::Session& session,
+                       koopman::PartRole role) {
     const auto& outcome = cell.outcome;
     if (!outcome.model)
-        throw koopman::InputError("report: the cell " + cell.label() + " kept no fitted model");
-    const auto parts = koopman::partsOf(session, koopman::PartRole::Test);
-    if (parts.empty())
-        throw koopman::InputError("report: session '" + session.name + "' has no test part");
+        throw koopman::InputError("traces: the cell " + cell.label() + " kept no fitted model");
+    const koopman::OutputTraces traces =
+        koopman::simulateTraces(*outcome.model, outcome.scaling, session, role);
 
     TraceSet out;
-    out.title = cellTitle(cell);
+    out.title = cellTitle(cell, role);
     out.modelName = QString::fromStdString(modelDisplayName(cell.model));
-    const int n = session.outputCount();
     for (const auto& c : session.outputs)
         out.axisLabels.push_back(axisLabel(c));
-    out.measured.resize(n);
-    out.predicted.resize(n);
-
-    const double ts = session.samplePeriod > 0.0 ? session.samplePeriod : 1.0;
-    double offset = 0.0;
-    for (std::size_t p = 0; p < parts.size(); ++p) {
-        const auto& part = parts[p];
-        if (part.samples() == 0)
-            continue;
-        const auto trajectory = outcome.model->simulate(outcome.scaling.scalePart(part));
-        const koopman::Matrix predicted = outcome.scaling.unscaleOutputs(trajectory.y);
-        const koopman::Index stop =
-            trajectory.diverged ? std::max<koopman::Index>(trajectory.divergedAt, 0)
-                                : part.samples();
-        if (p > 0) { // break the lines between parts
-            out.time.push_back(offset - ts / 2); // keys stay sorted; NaN values break the line
-            for (int j = 0; j < n; ++j) {
-                out.measured[j].push_back(kNaN);
-                out.predicted[j].push_back(kNaN);
-            }
-        }
-        const double shift = offset - part.t(0);
-        for (koopman::Index k = 0; k < part.samples(); ++k) {
-            out.time.push_back(part.t(k) + shift);
-            const bool predictedRow = k >= trajectory.first && k < stop;
-            for (int j = 0; j < n; ++j) {
-                out.measured[j].push_back(part.y(k, j));
-                const double v = predictedRow ? predicted(k, j) : kNaN;
-                out.predicted[j].push_back(std::isfinite(v) ? v : kNaN);
-            }
-        }
-        if (trajectory.diverged && !out.diverged) {
-            out.diverged = true;
-            out.divergedAtTime = part.t(std::min<koopman::Index>(stop, part.samples() - 1)) + shift;
-        }
-        offset = part.t(part.samples() - 1) + shift + ts;
+    out.time = toQVector(traces.time);
+    for (std::size_t j = 0; j < traces.measured.size(); ++j) {
+        out.measured.push_back(toQVector(traces.measured[j]));
+        out.predicted.push_back(toQVector(traces.predicted[j]));
     }
+    out.diverged = traces.diverged;
+    out.divergedAtTime = traces.divergedAtTime;
     return out;
 }
 

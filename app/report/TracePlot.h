@@ -2,7 +2,9 @@
 /// @file TracePlot.h
 /// @brief The paper's Figs. 3, 5 and 6: measured against model outputs on the test data,
 /// in original units, one panel per output. Computing the traces (a free run of the fitted
-/// model) is separate from drawing them, so the GUI can draw traces it computed itself.
+/// model, koopman::simulateTraces) is separate from drawing them, so the GUI can compute
+/// them off the GUI thread and draw them itself.
+#include "koopman/data/Part.h"
 #include "koopman/data/Session.h"
 #include "koopman/evaluation/Sweep.h"
 
@@ -17,12 +19,10 @@ class QCustomPlot;
 
 namespace kw {
 
-/// @brief Measured and simulated outputs over the test parts, laid end to end.
-///
-/// Parts are concatenated on the time axis in session order (the first starting at 0), each
-/// shifted to start one sample period after the previous one ends; a row of NaN values
-/// separates them so that no line is drawn across a cut. `predicted` is NaN where the model does not predict (the first d
-/// samples of each part, and everything after a divergence).
+/// @brief Measured and simulated outputs over the test (or training) parts, laid end to end,
+/// with the names the plot shows: koopman::OutputTraces (the one trace builder, in core)
+/// converted for QCustomPlot. See koopman::OutputTraces for the layout: a row of NaN values
+/// separates the parts, `predicted` is NaN where the model does not predict.
 struct TraceSet {
     QString title;                   ///< "KLM (monomial, ρ = 3, d = 1): test NRMSE 0.081"
     QString modelName;               ///< legend entry of the model line
@@ -35,10 +35,12 @@ struct TraceSet {
 };
 
 /// Free run of the cell's fitted model (outcome.model, unscaled with outcome.scaling) on
-/// every test part of `session`. Throws InputError when the cell kept no model or the
-/// session has no test part.
-[[nodiscard]] TraceSet computeTestTraces(const koopman::SweepCell& cell,
-                                         const koopman::Session& session);
+/// every part of `role` in `session`: the test parts for the report's figures and the GUI's
+/// prediction view, the training parts for the GUI's modeling view (the title then names the
+/// modeling NRMSE). Throws InputError when the cell kept no model or the session has no part
+/// of that role.
+[[nodiscard]] TraceSet computeTraces(const koopman::SweepCell& cell,
+                                     const koopman::Session& session, koopman::PartRole role);
 
 /// Clears `plot` and draws the traces: one panel per output, time in s on the bottom axis.
 void fillTracePlot(QCustomPlot* plot, const TraceSet& traces);

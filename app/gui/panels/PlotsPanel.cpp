@@ -1,18 +1,14 @@
 #include "gui/panels/PlotsPanel.h"
 
-#include "gui/plots/PartTraces.h"
 #include "gui/plots/PlotStyle.h"
 #include "report/FigureSupport.h"
 #include "report/NrmseBarChart.h"
 
-#include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QHBoxLayout>
 #include <QLabel>
-#include <QPointer>
 #include <QTabWidget>
-#include <QThreadPool>
 #include <QVBoxLayout>
 #include <qcustomplot.h>
 
@@ -26,7 +22,8 @@ PlotsPanel::PlotsPanel(QWidget* parent)
     : QWidget(parent), tabs_(new QTabWidget(this)), traces_(new QCustomPlot(this)),
       modelingBars_(new QCustomPlot(this)), predictionBars_(new QCustomPlot(this)),
       degree_(new QCustomPlot(this)), role_(new QComboBox(this)),
-      residual_(new QCheckBox(tr("Residual (measured − model)"), this)), cursor_(new QLabel(this)) {
+      residual_(new QCheckBox(tr("Residual (measured − model)"), this)), cursor_(new QLabel(this)),
+      traceJob_(this) {
     traces_->setObjectName(QStringLiteral("tracePlot"));
     modelingBars_->setObjectName(QStringLiteral("modelingBars"));
     predictionBars_->setObjectName(QStringLiteral("predictionBars"));
@@ -58,7 +55,7 @@ PlotsPanel::PlotsPanel(QWidget* parent)
     for (QCustomPlot* p : plots())
         setUpInteraction(p);
     connect(residual_, &QCheckBox::toggled, this, [this](bool) { drawTraces(); });
-    connect(role_, &QComboBox::currentIndexChanged, this, [this](int) { computeTraces(); });
+    connect(role_, &QComboBox::currentIndexChanged, this, [this](int) { startTraceJob(); });
     connect(traces_, &QCustomPlot::mouseMove, this, [this](QMouseEvent* event) {
         QCPAxisRect* rect = traces_->axisRectAt(event->pos());
         if (!rect)
@@ -88,11 +85,11 @@ void PlotsPanel::setUpInteraction(QCustomPlot* plot) {
             });
 }
 
-void PlotsPanel::showEntry(const ResultEntry& entry, const koopman::Session& session) {
+void PlotsPanel::showEntry(const ResultEntry& entry,
+                           std::shared_ptr<const koopman::Session> session) {
     if (!entry.outcome || !entry.outcome->model) {
         // A refused or failed fit (or a row restored from a workspace) has nothing to run.
-        ++generation_;
-        pending_ = false;
+        traceJob_.cancel();
         cell_.reset();
         current_.reset();
         traces_->clearGraphs();
@@ -103,20 +100,20 @@ void PlotsPanel::showEntry(const ResultEntry& entry, const koopman::Session& ses
                                        : QString());
         return;
     }
-    koopman::SweepCell cell;
-    if (entry.cell) {
-        cell = *entry.cell;
+    if (entry.cell && entry.sweep) {
+        cell_ = std::shared_ptr<const koopman::SweepCell>(entry.sweep, entry.cell); // no copy
     } else {
-        cell.basis = entry.outcome->config.basis;
-        cell.model = entry.outcome->config.model;
-        cell.degree = entry.outcome->config.degree();
-        cell.delays = entry.outcome->config.delays;
-        cell.baseline = entry.outcome->config.basis.empty();
-        cell.outcome = *entry.outcome;
+        auto cell = std::make_shared<koopman::SweepCell>();
+        cell->basis = entry.outcome->config.basis;
+        cell->model = entry.outcome->config.model;
+        cell->degree = entry.outcome->config.degree();
+        cell->delays = entry.outcome->config.delays;
+        cell->baseline = entry.outcome->config.basis.empty();
+        cell->outcome = *entry.outcome;
+        cell_ = std::move(cell);
     }
-    cell_ = std::move(cell);
-    session_ = std::make_shared<const koopman::Session>(session);
-    computeTraces();
+    session_ = std::move(session);
+    startTraceJob();
 }
 
 void PlotsPanel::setTraceRole(koopman::PartRole role) {
@@ -125,44 +122,30 @@ void PlotsPanel::setTraceRole(koopman::PartRole role) {
 
 koopman::PartRole PlotsPanel::traceRole() const { return koopman::PartRole(role_->currentData().toInt()); }
 
-void PlotsPanel::computeTraces() {
+void PlotsPanel::startTraceJob() {
     if (!cell_ || !session_)
         return;
-    // The free run is numerical work: simulate on the pool, draw when it comes back (and only
-    // if no newer selection or toggle was made meanwhile).
-    const quint64 g = ++generation_;
-    pending_ = true;
-    QPointer<PlotsPanel> self(this);
-    QThreadPool::globalInstance()->start([self, g, cell = *cell_, session = session_, role = traceRole()]() {
-        std::optional<TraceSet> traces;
-        QString error;
-        try {
-            traces = computePartTraces(cell, *session, role);
-        } catch (const std::exception& e) {
-            error = QString::fromStdString(e.what());
-        }
-        QMetaObject::invokeMethod(
-            qApp,
-            [self, g, traces = std::move(traces), error]() {
-                if (!self || g != self->generation_)
-                    return;
-                self->pending_ = false;
-                if (!error.isEmpty()) {
-                    self->current_.reset();
-                    self->traces_->clearGraphs();
-                    self->traces_->clearItems();
-                    self->traces_->replot();
-                    self->cursor_->setText(error);
-                    emit self->errorOccurred(error);
-                    return;
-                }
-                self->current_ = traces;
-                self->drawTraces();
-                ++self->tracesShown_;
-                emit self->tracesShown();
-            },
-            Qt::QueuedConnection);
-    });
+    // The free run is numerical work: simulate off the GUI thread, draw when it comes back
+    // (the slot drops it if a newer selection or toggle was made meanwhile).
+    traceJob_.start(
+        [this, cell = cell_, session = session_,
+         role = traceRole()](const JobContext&) -> JobSlot::Delivery {
+            auto traces = std::make_shared<TraceSet>(kw::computeTraces(*cell, *session, role));
+            return [this, traces]() {
+                current_ = std::move(*traces);
+                drawTraces();
+                ++tracesShown_;
+                emit tracesShown();
+            };
+        },
+        [this](quint64, const QString& error) {
+            current_.reset();
+            traces_->clearGraphs();
+            traces_->clearItems();
+            traces_->replot();
+            cursor_->setText(error);
+            emit errorOccurred(error);
+        });
 }
 
 QString PlotsPanel::readoutAt(double t, int output) const {

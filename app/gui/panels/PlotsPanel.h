@@ -1,5 +1,6 @@
 #pragma once
 #include "gui/panels/ResultsPanel.h"
+#include "jobs/JobSlot.h"
 #include "koopman/data/Part.h"
 #include "report/TracePlot.h"
 
@@ -17,18 +18,21 @@ namespace kw {
 
 /// @brief The Plots area: measured-versus-model traces of the selected fit (Figs. 3, 5, 6),
 /// one panel per output in original units, on the training parts (modeling) or the test
-/// parts (prediction) — a toggle — optionally as residuals; the grouped NRMSE bar charts of the last sweep for modeling and
-/// prediction (Figs. 2, 4); the NRMSE over the degree (Table 8). Zoom and pan with the mouse,
-/// a click on a legend item toggles its series, the cursor read-out shows time and values.
+/// parts (prediction) — a toggle — optionally as residuals; the grouped NRMSE bar charts of the
+/// last sweep for modeling and prediction (Figs. 2, 4); the NRMSE over the degree (Table 8). Zoom
+/// and pan with the mouse, a click on a legend item toggles its series, the cursor read-out shows
+/// time and values.
 ///
-/// Traces are simulated on a worker thread; the panel only draws.
+/// Traces are simulated by a JobSlot off the GUI thread (a newer selection or toggle
+/// supersedes the running simulation); the panel only draws.
 class PlotsPanel : public QWidget {
     Q_OBJECT
 public:
     explicit PlotsPanel(QWidget* parent = nullptr);
 
-    /// Shows the traces of `entry` on the parts of the current role (computed off-thread).
-    void showEntry(const ResultEntry& entry, const koopman::Session& session);
+    /// Shows the traces of `entry` on the parts of the current role of `session` (computed
+    /// off-thread; the session is shared with the worker, not copied).
+    void showEntry(const ResultEntry& entry, std::shared_ptr<const koopman::Session> session);
     /// Modeling (training parts) or prediction (test parts); recomputes the shown traces.
     void setTraceRole(koopman::PartRole role);
     [[nodiscard]] koopman::PartRole traceRole() const;
@@ -46,7 +50,7 @@ public:
     [[nodiscard]] QList<QCustomPlot*> plots() const;
     [[nodiscard]] QTabWidget* tabs() const { return tabs_; }
     /// True while traces are being simulated (scripted screenshots wait for them).
-    [[nodiscard]] bool tracesPending() const { return pending_; }
+    [[nodiscard]] bool tracesPending() const { return traceJob_.isBusy(); }
     /// Incremented each time traces arrive (tests wait on tracesShown).
     [[nodiscard]] int tracesShownCount() const { return tracesShown_; }
 
@@ -55,7 +59,7 @@ signals:
     void errorOccurred(const QString& message);
 
 private:
-    void computeTraces();
+    void startTraceJob();
     void drawTraces();
     void setUpInteraction(QCustomPlot* plot);
 
@@ -67,11 +71,12 @@ private:
     QComboBox* role_;
     QCheckBox* residual_;
     QLabel* cursor_;
-    std::optional<koopman::SweepCell> cell_;          ///< the entry shown, as a sweep cell
-    std::shared_ptr<const koopman::Session> session_; ///< its session (shared with the worker)
+    /// The entry shown, as a sweep cell: the sweep's own cell (shared with the sweep result),
+    /// or one made for a single fit. Shared with the worker, like the session.
+    std::shared_ptr<const koopman::SweepCell> cell_;
+    std::shared_ptr<const koopman::Session> session_;
     std::optional<TraceSet> current_;
-    quint64 generation_ = 0;
-    bool pending_ = false;
+    JobSlot traceJob_;
     int tracesShown_ = 0;
 };
 

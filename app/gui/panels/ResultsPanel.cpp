@@ -1,5 +1,7 @@
 #include "gui/panels/ResultsPanel.h"
 
+#include "report/SweepTables.h"
+
 #include <QHeaderView>
 #include <QSortFilterProxyModel>
 #include <QStandardItemModel>
@@ -35,10 +37,9 @@ QStandardItem* scoreItem(const koopman::PartSetScore& score, koopman::FitStatus 
     return item;
 }
 
-// (NRMSE_SSM − NRMSE) / NRMSE_SSM as a signed percentage, like the report's tables.
-QString improvementText(const std::optional<double>& v) {
-    return v ? QStringLiteral("%1%2 %").arg(*v >= 0 ? QStringLiteral("+") : QString()).arg(100.0 * *v, 0, 'f', 1)
-             : QStringLiteral("—");
+// (NRMSE_SSM − NRMSE) / NRMSE_SSM as a signed percentage, the report tables' own text.
+QString percentText(const std::optional<double>& v) {
+    return QString::fromStdString(improvementText(v));
 }
 
 bool isBaseline(const koopman::FitOutcome& o) { return o.config.basis.empty(); }
@@ -101,10 +102,10 @@ void ResultsPanel::showImprovement(int modelRow) {
     QStandardItem* item = model_->item(modelRow, Improvement);
     const std::optional<double> test = e.improvement ? e.improvement->test : std::nullopt;
     const std::optional<double> train = e.improvement ? e.improvement->train : std::nullopt;
-    item->setText(improvementText(test));
+    item->setText(percentText(test));
     item->setData(test ? -*test : 1e300, Qt::UserRole); // ascending sort puts the largest gain first
     item->setToolTip(e.improvement ? tr("prediction %1, modeling %2 over the SSM with d = %3")
-                                         .arg(improvementText(test), improvementText(train))
+                                         .arg(percentText(test), percentText(train))
                                          .arg(e.outcome->config.delays)
                                    : tr("no SSM with d = %1 to compare with").arg(e.outcome->config.delays));
 }
@@ -123,19 +124,14 @@ const koopman::FitOutcome* ResultsPanel::referenceSsm(int delays) const {
 
 void ResultsPanel::refreshSingleFitImprovements() {
     // Single fits have no sweep to ask: compare them with the SSM of their delay count found
-    // in the table, with the same formula as SweepResult::improvementOf (METHOD.md §7).
+    // in the table, with the formula SweepResult::improvementOf uses (METHOD.md §7).
     for (int r = 0; r < int(entries_.size()); ++r) {
         ResultEntry& e = entries_[std::size_t(r)];
         if (e.sweep || isBaseline(*e.outcome))
             continue;
         e.improvement.reset();
-        if (const koopman::FitOutcome* ssm = referenceSsm(e.outcome->config.delays)) {
-            auto gain = [](const std::optional<double>& base, const std::optional<double>& v) {
-                return base && v && *base > 0.0 ? std::optional<double>((*base - *v) / *base) : std::nullopt;
-            };
-            e.improvement = koopman::Improvement{gain(ssm->train.nrmse, e.outcome->train.nrmse),
-                                                 gain(ssm->test.nrmse, e.outcome->test.nrmse)};
-        }
+        if (const koopman::FitOutcome* ssm = referenceSsm(e.outcome->config.delays))
+            e.improvement = koopman::improvementOverSsm(*ssm, *e.outcome);
         showImprovement(r);
     }
 }

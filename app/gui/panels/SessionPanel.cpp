@@ -109,7 +109,7 @@ bool SessionPanel::openPath(const QString& path, const koopman::CsvColumns& csv)
 }
 
 void SessionPanel::setSession(koopman::Session session, const QString& source) {
-    session_ = std::move(session);
+    session_ = std::make_shared<const koopman::Session>(std::move(session));
     source_ = source;
     for (const std::string& w : session_->warnings)
         emit warningIssued(QString::fromStdString(w));
@@ -202,10 +202,13 @@ void SessionPanel::applyRoleEdit() {
     const int row = runs_->currentRow();
     if (!session_ || row < 0)
         return;
-    koopman::Run& run = session_->runs[std::size_t(row)];
+    // Copy on write: jobs and plots may still hold the session as it was.
+    auto edited = std::make_shared<koopman::Session>(*session_);
+    koopman::Run& run = edited->runs[std::size_t(row)];
     run.role = koopman::RunRole(role_->currentIndex());
     if (run.role == koopman::RunRole::Split)
         run.split = std::size_t(split_->value());
+    session_ = edited;
     split_->setEnabled(run.role == koopman::RunRole::Split);
     runs_->item(row, 1)->setText(roleText(run));
     runs_->item(row, 3)->setText(run.role == koopman::RunRole::Split ? QString::number(run.split) : QString());

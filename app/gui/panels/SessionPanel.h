@@ -4,7 +4,7 @@
 
 #include <QWidget>
 
-#include <optional>
+#include <memory>
 
 class QComboBox;
 class QCustomPlot;
@@ -22,8 +22,11 @@ class SessionPanel : public QWidget {
 public:
     explicit SessionPanel(QWidget* parent = nullptr);
 
-    [[nodiscard]] bool hasSession() const { return session_.has_value(); }
+    [[nodiscard]] bool hasSession() const { return bool(session_); }
     [[nodiscard]] const koopman::Session& session() const { return *session_; }
+    /// The open session, shared immutably with jobs and plots (null before any): an edit of
+    /// a run's role or split makes a new session, so what a running job sees never changes.
+    [[nodiscard]] std::shared_ptr<const koopman::Session> sharedSession() const { return session_; }
     /// Where the session came from (a folder, session.json, .csv or .mat).
     [[nodiscard]] QString sourcePath() const { return source_; }
 
@@ -48,7 +51,7 @@ private:
     void showRun(int row);
     void applyRoleEdit();
 
-    std::optional<koopman::Session> session_;
+    std::shared_ptr<const koopman::Session> session_;
     QString source_;
     QLabel* summary_;
     QTableWidget* runs_;

@@ -41,6 +41,8 @@ public:
     [[nodiscard]] bool isBusy() const { return slot_.isBusy(); }
     [[nodiscard]] quint64 generation() const { return slot_.generation(); }
     [[nodiscard]] int sweepThreads() const { return sweepThreads_; }
+    /// Blocks until every job started so far (cancelled ones too) has returned (tests).
+    void waitForDone() { slot_.waitForDone(); }
 
 signals:
     void started(quint64 generation, const QString& what);

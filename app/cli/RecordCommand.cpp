@@ -5,11 +5,12 @@
 #include "cli/Commands.h"
 
 #include "serial/Recorder.h"
+#include "serial/RecorderThread.h"
+#include "serial/SerialPortTransport.h"
 #include "serial/TerminationSignals.h"
 
 #include <QCoreApplication>
 #include <QEventLoop>
-#include <QThread>
 
 #include <climits>
 #include <csignal>
@@ -49,8 +50,8 @@ int runRecordCommand(const QStringList& arguments) {
         "identity when DIR has no session.json. Exit 0: complete run; 1: run kept but "
         "incomplete (interrupted, disconnected); 2: bad input or no rig."));
     const auto add = [&parser](const char* name, const char* help, const char* value) {
-        parser.addOption({QString::fromLatin1(name), QString::fromLatin1(help),
-                          QString::fromLatin1(value)});
+        parser.addOption(
+            {QString::fromLatin1(name), QString::fromLatin1(help), QString::fromLatin1(value)});
     };
     add("port", "Serial port: a name (ttyACM0) or a path (/dev/ttyACM0, /dev/pts/3).", "PATH");
     add("baud", "Baud rate (default 115200).", "B");
@@ -70,8 +71,8 @@ int runRecordCommand(const QStringList& arguments) {
 
     const double big = std::numeric_limits<double>::max();
     kw::serial::RecordingPlan plan;
-    plan.port = parser.value(QStringLiteral("port"));
-    plan.baud = intOption(parser, QStringLiteral("baud"), 115200, 50, 4'000'000);
+    const QString port = parser.value(QStringLiteral("port"));
+    const int baud = intOption(parser, QStringLiteral("baud"), 115200, 50, 4'000'000);
     plan.session = parser.value(QStringLiteral("session")).toStdString();
     plan.run = parser.value(QStringLiteral("run")).toStdString();
     plan.duration = doubleOption(parser, QStringLiteral("duration"), 0.0, 1e-9, 1e9);
@@ -82,7 +83,8 @@ int runRecordCommand(const QStringList& arguments) {
         plan.hi = doubleOption(parser, QStringLiteral("hi"), 0.0, -big, big);
     if (plan.lo && plan.hi && *plan.lo > *plan.hi)
         throw CliError("--lo is above --hi");
-    plan.seed = static_cast<std::uint64_t>(intOption(parser, QStringLiteral("seed"), 0, 0, INT_MAX));
+    plan.seed =
+        static_cast<std::uint64_t>(intOption(parser, QStringLiteral("seed"), 0, 0, INT_MAX));
     const QString role = parser.value(QStringLiteral("role"));
     if (role.isEmpty() || role == QLatin1String("train"))
         plan.role = koopman::RunRole::Train;
@@ -92,12 +94,11 @@ int runRecordCommand(const QStringList& arguments) {
         throw CliError("--role must be train or test, not '" + role.toStdString() + "'");
     const bool json = parser.isSet(QStringLiteral("json"));
 
-    // The recording lives on its own thread; this one only waits and relays messages.
-    QThread thread;
-    thread.setObjectName(QStringLiteral("recorder"));
-    auto* recorder = new kw::serial::Recorder(plan);
-    recorder->moveToThread(&thread);
-    QObject::connect(&thread, &QThread::finished, recorder, &QObject::deleteLater);
+    // The recording lives on its own thread (with the serial port it is given); this one only
+    // waits and relays messages. `recording` owns both and joins the thread on every way out.
+    kw::serial::RecorderThread recording(QStringLiteral("recorder"));
+    kw::serial::Recorder* recorder =
+        recording.launch(plan, std::make_unique<kw::serial::SerialPortTransport>(port, baud));
     QEventLoop loop;
     QObject::connect(recorder, &kw::serial::Recorder::finished, &loop, &QEventLoop::quit,
                      Qt::QueuedConnection);
@@ -105,24 +106,23 @@ int runRecordCommand(const QStringList& arguments) {
         printError(QStringLiteral("koopman-cli record: rig ready: ") + rig);
     });
     QObject::connect(recorder, &kw::serial::Recorder::stalled, &loop, [](double silent) {
-        printError(QStringLiteral("koopman-cli record: stall: no sample for %1 s").arg(silent, 0, 'f', 2));
+        printError(
+            QStringLiteral("koopman-cli record: stall: no sample for %1 s").arg(silent, 0, 'f', 2));
     });
-    QObject::connect(recorder, &kw::serial::Recorder::rigReported, &loop,
-                     [](int code, const QString& text) {
-                         printError(QStringLiteral("koopman-cli record: rig says E %1 %2").arg(code).arg(text));
-                     });
+    QObject::connect(
+        recorder, &kw::serial::Recorder::rigReported, &loop, [](int code, const QString& text) {
+            printError(QStringLiteral("koopman-cli record: rig says E %1 %2").arg(code).arg(text));
+        });
     kw::serial::TerminationSignals termination;
     QObject::connect(&termination, &kw::serial::TerminationSignals::requested, recorder,
                      [recorder](int number) {
                          recorder->abort(number == SIGINT ? QStringLiteral("interrupted (SIGINT)")
                                                           : QStringLiteral("terminated (SIGTERM)"));
                      });
-    thread.start();
     QMetaObject::invokeMethod(recorder, &kw::serial::Recorder::start, Qt::QueuedConnection);
     loop.exec();
     const kw::serial::RecordingOutcome outcome = recorder->outcome();
-    thread.quit();
-    thread.wait();
+    recording.release();
 
     if (!outcome.runCreated)
         throw CliError(outcome.reason);

@@ -6,25 +6,58 @@
 #include <QDateTime>
 
 #include <cmath>
+#include <stdexcept>
 
 namespace kw::serial {
 
 namespace proto = koopman::protocol;
 
 namespace {
-QByteArray bytesOf(const std::string& line) { return QByteArray::fromStdString(line); }
+QByteArray bytesOf(const std::string& line) {
+    return QByteArray::fromStdString(line);
+}
 
-QVector<double> qvector(const std::vector<double>& v) { return QVector<double>(v.begin(), v.end()); }
+QVector<double> qvector(const std::vector<double>& v) {
+    return QVector<double>(v.begin(), v.end());
+}
+
+koopman::ChannelList channelsOf(const std::vector<proto::ChannelLine>& lines) {
+    koopman::ChannelList list;
+    for (const proto::ChannelLine& l : lines)
+        list.push_back({l.name, l.unit});
+    return list;
+}
+
+// The session's view of the rig: pressures are its aux channels.
+koopman::RecordingSource sourceOf(const proto::RigDescription& rig) {
+    koopman::RecordingSource source;
+    source.rigName = rig.identity.name;
+    source.rigLine = rig.rigLine;
+    source.description =
+        "recorded from rig '" + rig.identity.name + "' over the serial protocol (PROTOCOL.md v1)";
+    source.samplePeriod = rig.identity.samplePeriod;
+    source.inputs = channelsOf(rig.inputs);
+    source.outputs = channelsOf(rig.outputs);
+    source.aux = channelsOf(rig.pressures);
+    return source;
+}
+
+std::unique_ptr<ByteTransport> checked(std::unique_ptr<ByteTransport> transport) {
+    if (!transport)
+        throw std::invalid_argument("Recorder: no transport");
+    return transport;
+}
 } // namespace
 
-Recorder::Recorder(RecordingPlan plan, QObject* parent)
-    : QObject(parent), plan_(std::move(plan)), worker_(new SerialWorker(this)),
+Recorder::Recorder(RecordingPlan plan, std::unique_ptr<ByteTransport> transport, QObject* parent)
+    : QObject(parent), plan_(std::move(plan)), transport_(checked(std::move(transport)).release()),
       helloTimer_(this), stallTimer_(this), stopTimer_(this) {
-    connect(worker_, &SerialWorker::opened, this, &Recorder::onOpened);
-    connect(worker_, &SerialWorker::openFailed, this,
+    transport_->setParent(this);
+    connect(transport_, &ByteTransport::opened, this, &Recorder::onOpened);
+    connect(transport_, &ByteTransport::openFailed, this,
             [this](const QString& reason) { end(false, reason.toStdString()); });
-    connect(worker_, &SerialWorker::chunkReceived, this, &Recorder::onChunk);
-    connect(worker_, &SerialWorker::failed, this, &Recorder::onPortFailed);
+    connect(transport_, &ByteTransport::bytesArrived, this, &Recorder::onBytes);
+    connect(transport_, &ByteTransport::failed, this, &Recorder::onLinkFailed);
     helloTimer_.setInterval(1000);
     connect(&helloTimer_, &QTimer::timeout, this, &Recorder::onHelloTimer);
     connect(&stallTimer_, &QTimer::timeout, this, &Recorder::onStallTimer);
@@ -49,7 +82,7 @@ void Recorder::connectRig() {
     if (state_ != State::Idle)
         return;
     state_ = State::Handshake;
-    worker_->open(plan_.port, plan_.baud);
+    transport_->open();
 }
 
 void Recorder::start() {
@@ -69,7 +102,7 @@ void Recorder::start() {
 
 void Recorder::onOpened() {
     // SAFE first: a rig left sampling by an earlier host restarts from k = 0 at our START.
-    worker_->send(bytesOf(proto::safeLine()));
+    transport_->send(bytesOf(proto::safeLine()));
     onHelloTimer();
     helloTimer_.start();
 }
@@ -78,25 +111,35 @@ void Recorder::onHelloTimer() {
     if (state_ != State::Handshake)
         return;
     if (helloSent_ >= plan_.helloAttempts) {
-        end(false, "no rig answered HELLO on " + plan_.port.toStdString() + " within " +
+        end(false, "no rig answered HELLO on " + transport_->name().toStdString() + " within " +
                        std::to_string(plan_.helloAttempts) + " s");
         return;
     }
     ++helloSent_;
-    worker_->send(bytesOf(proto::helloLine(1)));
+    transport_->send(bytesOf(proto::helloLine(1)));
 }
 
-void Recorder::onChunk(const QByteArray& bytes, double receivedAt) {
-    for (const proto::Message& m :
-         parser_.feed(std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())),
-                      receivedAt)) {
-        if (state_ == State::Done)
-            return;
-        handle(m);
+void Recorder::onBytes(const QByteArray& bytes, double receivedAt) {
+    // One line at a time: the run's start (and with it the count of lines rejected from START
+    // on) falls between two lines even when both came in one chunk.
+    std::string_view rest(bytes.constData(), static_cast<std::size_t>(bytes.size()));
+    while (!rest.empty() && state_ != State::Done) {
+        const std::size_t end = rest.find('\n');
+        const std::size_t take = end == std::string_view::npos ? rest.size() : end + 1;
+        onLine(rest.substr(0, take), receivedAt);
+        rest.remove_prefix(take);
     }
     if (state_ == State::Recording || state_ == State::Stopping)
         emit progress(sequencer_.rows(), sequencer_.dropped(), sequencer_.duplicates(),
                       counts().malformed, outcome_.plannedSamples);
+}
+
+void Recorder::onLine(std::string_view bytes, double receivedAt) {
+    for (const proto::Message& m : parser_.feed(bytes, receivedAt)) {
+        if (state_ == State::Done)
+            return;
+        handle(m);
+    }
 }
 
 void Recorder::handle(const proto::Message& m) {
@@ -133,8 +176,8 @@ void Recorder::handle(const proto::Message& m) {
         if (state_ == State::Stopping)
             end(true, "planned samples recorded");
         else if (state_ == State::Recording)
-            end(false, outcome_.reason.empty() ? "the rig stopped sampling (STOPPED)"
-                                               : outcome_.reason);
+            end(false,
+                outcome_.reason.empty() ? "the rig stopped sampling (STOPPED)" : outcome_.reason);
         break;
     default:
         break; // PONG, late handshake lines, unknown extensions: nothing to do
@@ -154,8 +197,8 @@ void Recorder::beginRun() {
         excitation_.emplace(lo, hi, plan_.transition, plan_.seed);
         const QString started =
             QDateTime::currentDateTimeUtc().toString(QStringLiteral("yyyy-MM-ddTHH:mm:ssZ"));
-        store_ = std::make_unique<RecordingStore>(plan_.session, plan_.run, plan_.role, rig_,
-                                                  started.toStdString());
+        store_ = std::make_unique<koopman::RecordingStore>(plan_.session, plan_.run, plan_.role,
+                                                           sourceOf(rig_), started.toStdString());
     } catch (const std::exception& e) {
         end(false, e.what());
         return;
@@ -165,8 +208,8 @@ void Recorder::beginRun() {
     state_ = State::Recording;
     malformedAtStart_ = parser_.counts().malformed;
     sendUpdate(0);
-    worker_->send(bytesOf(proto::startLine()));
-    lastSampleAt_ = worker_->now();
+    transport_->send(bytesOf(proto::startLine()));
+    lastSampleAt_ = transport_->now();
     stallTimer_.start(std::max(10, static_cast<int>(std::lround(ts * 1000.0))));
 }
 
@@ -174,7 +217,8 @@ void Recorder::sendUpdate(std::uint32_t k) {
     // METHOD.md §9 at the rig time of sample k: t = k·ts (a product, never a running sum).
     const double t = static_cast<double>(k) * rig_.identity.samplePeriod;
     const koopman::Vector u = excitation_->at(t);
-    worker_->send(bytesOf(proto::updateLine(k, std::vector<double>(u.data(), u.data() + u.size()))));
+    transport_->send(
+        bytesOf(proto::updateLine(k, std::vector<double>(u.data(), u.data() + u.size()))));
 }
 
 void Recorder::recordSample(const proto::Message& m) {
@@ -194,7 +238,7 @@ void Recorder::recordSample(const proto::Message& m) {
     const std::size_t gapsBefore = sequencer_.gaps().size();
     if (sequencer_.next(m.k) == proto::SampleVerdict::Duplicate)
         return;
-    store_->appendRow(m.tMs / 1000.0, values);
+    store_->appendRow(m.tMs / 1000.0, values.duties, values.outputs, values.pressures);
     if (sequencer_.gaps().size() != gapsBefore)
         store_->update(sequencer_.gaps(), counts()); // a crash keeps the gap on record
     emit sampleRecorded(sequencer_.rows() - 1, m.tMs / 1000.0, qvector(values.duties),
@@ -207,16 +251,16 @@ void Recorder::recordSample(const proto::Message& m) {
 
 void Recorder::requestStop() {
     state_ = State::Stopping;
-    worker_->send(bytesOf(proto::stopLine()));
+    transport_->send(bytesOf(proto::stopLine()));
     stopTimer_.start();
 }
 
 void Recorder::onStallTimer() {
-    const double silent = worker_->now() - lastSampleAt_;
+    const double silent = transport_->now() - lastSampleAt_;
     const double ts = rig_.identity.samplePeriod;
     if (silent >= plan_.silenceLimit) {
-        end(false, "no sample from the rig for " + proto::formatNumber(std::round(silent * 10) / 10) +
-                       " s");
+        end(false, "no sample from the rig for " +
+                       proto::formatNumber(std::round(silent * 10) / 10) + " s");
         return;
     }
     if (silent >= 3.0 * ts && !stallReported_) {
@@ -226,7 +270,7 @@ void Recorder::onStallTimer() {
     }
 }
 
-void Recorder::onPortFailed(const QString& reason) {
+void Recorder::onLinkFailed(const QString& reason) {
     if (state_ == State::Done)
         return;
     end(false, "disconnected: " + reason.toStdString());
@@ -244,8 +288,8 @@ void Recorder::abort(const QString& reason) {
         end(false, reason.toStdString());
 }
 
-RecordingCounts Recorder::counts() const {
-    RecordingCounts c;
+koopman::RecordingCounts Recorder::counts() const {
+    koopman::RecordingCounts c;
     c.received = sequencer_.rows();
     c.dropped = sequencer_.dropped();
     c.duplicates = sequencer_.duplicates();
@@ -262,8 +306,8 @@ void Recorder::end(bool complete, const std::string& reason) {
     stallTimer_.stop();
     stopTimer_.stop();
     // Every way out leaves the rig safe (when the link still works).
-    worker_->sendNow(bytesOf(proto::safeLine()));
-    worker_->close();
+    transport_->sendNow(bytesOf(proto::safeLine()));
+    transport_->close();
     outcome_.complete = complete && hadRun;
     outcome_.reason = reason;
     outcome_.counts = counts();

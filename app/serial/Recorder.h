@@ -2,9 +2,9 @@
 /// @file Recorder.h
 /// @brief Drives a rig over the serial protocol with METHOD.md §9's excitation and records the
 /// run into a session (shared/PROTOCOL.md "Behaviour", CONTRACT.md `recording`).
-#include "serial/RecordingStore.h"
-#include "serial/SerialWorker.h"
+#include "serial/ByteTransport.h"
 
+#include "koopman/data/RecordingStore.h"
 #include "koopman/data/Run.h"
 #include "koopman/protocol/FrameParser.h"
 #include "koopman/protocol/RigDescription.h"
@@ -20,23 +20,24 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace kw::serial {
 
-/// @brief What to record (the options of `koopman-cli record`).
+/// @brief What to record (the options of `koopman-cli record` but the port: the link to the
+/// rig is the transport the Recorder is given).
 struct RecordingPlan {
-    QString port;
-    int baud = 115200;
-    std::filesystem::path session; ///< folder; created from the rig's identity if it has no session.json
+    std::filesystem::path
+        session; ///< folder; created from the rig's identity if it has no session.json
     std::string run;
-    double duration = 0.0;   ///< s of rig time: round(duration / ts) samples
-    double transition = 3.0; ///< T of the excitation, s
+    double duration = 0.0;    ///< s of rig time: round(duration / ts) samples
+    double transition = 3.0;  ///< T of the excitation, s
     std::optional<double> lo; ///< excitation range; unset: each `in` channel's MIN…MAX
     std::optional<double> hi;
     std::uint64_t seed = 0;
     koopman::RunRole role = koopman::RunRole::Train;
-    int helloAttempts = 5;   ///< HELLO every second until READY (an Arduino resets on open)
+    int helloAttempts = 5;     ///< HELLO every second until READY (an Arduino resets on open)
     double silenceLimit = 5.0; ///< s without any S line before the run is given up
 };
 
@@ -45,27 +46,32 @@ struct RecordingOutcome {
     bool complete = false;   ///< the run ended well (planned samples or a user stop)
     bool runCreated = false; ///< a run entry exists in session.json (kept even when incomplete)
     std::string reason;      ///< why it ended, one line
-    RecordingCounts counts;
+    koopman::RecordingCounts counts;
     std::vector<std::size_t> gaps;
     std::size_t plannedSamples = 0;
-    std::size_t stalls = 0;  ///< times no S came for 3 sample periods
+    std::size_t stalls = 0;        ///< times no S came for 3 sample periods
     std::size_t clampWarnings = 0; ///< `E 3` answers from the rig
     std::string rigLine;
     std::filesystem::path runFile;
 };
 
 /// @brief The recording's state machine. Lives on one thread (never the GUI's) together with
-/// its SerialWorker; drive it with queued calls of start(), stop() and abort().
+/// the transport it is given (a RecorderThread owns both); drive it with queued calls of
+/// start(), stop() and abort().
 ///
-/// Open the port → `SAFE`, `HELLO 1` (repeated each second until `READY`) → the session and the
-/// run entry (complete: false) → `U 0` → `START` → for each `S k`: record it (or count it as
+/// Open the transport → `SAFE`, `HELLO 1` (repeated each second until `READY`) → the session and
+/// the run entry (complete: false) → `U 0` → `START` → for each `S k`: record it (or count it as
 /// duplicate / dropped), send `U k+1` computed at t = (k+1)·ts → after the planned samples
-/// `STOP`. Every way out sends `SAFE` while the port is open, closes it, and finishes the run
-/// entry with its counts.
+/// `STOP`. Every way out sends `SAFE` while the link is open, closes it, and finishes the run
+/// entry with its counts. Received bytes are parsed one line at a time, so what the run counts
+/// never depends on how the transport cut them.
 class Recorder : public QObject {
     Q_OBJECT
 public:
-    explicit Recorder(RecordingPlan plan, QObject* parent = nullptr);
+    /// Takes `transport` (its parent becomes the Recorder: they live and move together).
+    /// Throws std::invalid_argument for a null transport.
+    Recorder(RecordingPlan plan, std::unique_ptr<ByteTransport> transport,
+             QObject* parent = nullptr);
     ~Recorder() override;
 
     /// The rig's channel table; set before identified() is emitted and unchanged after, so a
@@ -76,11 +82,13 @@ public:
     /// Valid once finished() was emitted.
     [[nodiscard]] const RecordingOutcome& outcome() const { return outcome_; }
     [[nodiscard]] const RecordingPlan& plan() const { return plan_; }
+    /// The link the Recorder talks through (owned by it).
+    [[nodiscard]] ByteTransport& transport() const { return *transport_; }
 
 public slots:
     /// Replaces the plan (only before the run begins: Idle or Ready).
     void setPlan(const kw::serial::RecordingPlan& plan);
-    /// Opens the port and does the handshake, then waits in Ready (identified() emitted) for
+    /// Opens the transport and does the handshake, then waits in Ready (identified() emitted) for
     /// start(). What a panel's Connect does.
     void connectRig();
     /// Begins the run: from Idle it connects first; from Ready at once.
@@ -110,8 +118,9 @@ private:
     enum class State { Idle, Handshake, Ready, Recording, Stopping, Done };
 
     void onOpened();
-    void onChunk(const QByteArray& bytes, double receivedAt);
-    void onPortFailed(const QString& reason);
+    void onBytes(const QByteArray& bytes, double receivedAt);
+    void onLine(std::string_view bytes, double receivedAt);
+    void onLinkFailed(const QString& reason);
     void onHelloTimer();
     void onStallTimer();
     void handle(const koopman::protocol::Message& message);
@@ -120,10 +129,10 @@ private:
     void sendUpdate(std::uint32_t k);
     void requestStop();
     void end(bool complete, const std::string& reason);
-    [[nodiscard]] RecordingCounts counts() const;
+    [[nodiscard]] koopman::RecordingCounts counts() const;
 
     RecordingPlan plan_;
-    SerialWorker* worker_;
+    ByteTransport* transport_; ///< a child: destroyed with the Recorder
     QTimer helloTimer_;
     QTimer stallTimer_;
     QTimer stopTimer_;
@@ -134,7 +143,7 @@ private:
     koopman::protocol::HandshakeCollector handshake_;
     koopman::protocol::RigDescription rig_;
     std::optional<koopman::Excitation> excitation_;
-    std::unique_ptr<RecordingStore> store_;
+    std::unique_ptr<koopman::RecordingStore> store_;
     koopman::protocol::SampleSequencer sequencer_;
     std::size_t malformedAtStart_ = 0;
     std::size_t badSamples_ = 0; ///< S lines with a valid CRC but the wrong number of values

@@ -2,6 +2,7 @@
 
 #include "gui/plots/PlotStyle.h"
 #include "koopman/rigs/Excitation.h"
+#include "serial/SerialPortTransport.h"
 
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -47,19 +48,14 @@ SerialPanel::SerialPanel(QWidget* parent) : QWidget(parent) {
     refreshPorts();
     replotTimer_.setInterval(100); // live plots redraw at most 10 times a second
     connect(&replotTimer_, &QTimer::timeout, this, &SerialPanel::replotLive);
-    thread_.setObjectName(QStringLiteral("serial-recorder"));
-    thread_.start();
     updatePreview();
     updateButtons();
 }
 
+// recorderThread_ aborts a run in progress ("closed": SAFE sent, the run kept incomplete) and
+// joins its thread; the panel only stops listening first.
 SerialPanel::~SerialPanel() {
-    if (recorder_)
-        QMetaObject::invokeMethod(recorder_, [r = recorder_] { r->abort(QStringLiteral("closed")); },
-                                  Qt::BlockingQueuedConnection);
     dropRecorder();
-    thread_.quit();
-    thread_.wait();
 }
 
 void SerialPanel::buildUi() {
@@ -173,7 +169,9 @@ void SerialPanel::buildUi() {
     connect(seed_, &QSpinBox::valueChanged, this, &SerialPanel::updatePreview);
 }
 
-void SerialPanel::setSessionFolder(const QString& folder) { session_->setText(folder); }
+void SerialPanel::setSessionFolder(const QString& folder) {
+    session_->setText(folder);
+}
 
 void SerialPanel::refreshPorts() {
     const QString current = port_->currentText();
@@ -186,8 +184,6 @@ void SerialPanel::refreshPorts() {
 
 kw::serial::RecordingPlan SerialPanel::currentPlan() const {
     kw::serial::RecordingPlan plan;
-    plan.port = port_->currentText();
-    plan.baud = baud_->currentData().toInt();
     plan.session = session_->text().toStdString();
     plan.run = run_->text().toStdString();
     plan.duration = duration_->value();
@@ -200,8 +196,8 @@ kw::serial::RecordingPlan SerialPanel::currentPlan() const {
 }
 
 koopman::Matrix SerialPanel::previewExcitation() const {
-    const auto samples = static_cast<koopman::Index>(
-        std::max(1.0, std::round(duration_->value() / samplePeriod_)));
+    const auto samples =
+        static_cast<koopman::Index>(std::max(1.0, std::round(duration_->value() / samplePeriod_)));
     if (lo_->value() > hi_->value())
         return {};
     const koopman::Excitation e(inputs_, lo_->value(), hi_->value(), transition_->value(),
@@ -225,8 +221,9 @@ void SerialPanel::updatePreview() {
 }
 
 void SerialPanel::makeRecorder() {
-    recorder_ = new kw::serial::Recorder(currentPlan());
-    recorder_->moveToThread(&thread_);
+    recorder_ = recorderThread_.launch(currentPlan(),
+                                       std::make_unique<kw::serial::SerialPortTransport>(
+                                           port_->currentText(), baud_->currentData().toInt()));
     connect(recorder_, &kw::serial::Recorder::identified, this, &SerialPanel::onIdentified);
     connect(recorder_, &kw::serial::Recorder::sampleRecorded, this, &SerialPanel::onSample);
     connect(recorder_, &kw::serial::Recorder::progress, this, &SerialPanel::onProgress);
@@ -244,16 +241,15 @@ void SerialPanel::dropRecorder() {
     if (!recorder_)
         return;
     recorder_->disconnect(this);
-    recorder_->deleteLater(); // on its own thread
+    recorderThread_.release(QStringLiteral("closed")); // destroyed on its own thread
     recorder_ = nullptr;
     ready_ = recording_ = false;
 }
 
 void SerialPanel::toggleConnection() {
     if (recorder_) { // Disconnect: leaves the rig safe, keeps a run in progress as incomplete
-        QMetaObject::invokeMethod(recorder_, [r = recorder_] {
-            r->abort(QStringLiteral("disconnected by the user"));
-        });
+        QMetaObject::invokeMethod(
+            recorder_, [r = recorder_] { r->abort(QStringLiteral("disconnected by the user")); });
         return;
     }
     if (port_->currentText().isEmpty()) {
@@ -309,9 +305,8 @@ void SerialPanel::stopRecording() {
 
 void SerialPanel::emergencyStop() {
     if (recorder_)
-        QMetaObject::invokeMethod(recorder_, [r = recorder_] {
-            r->abort(QStringLiteral("emergency stop"));
-        });
+        QMetaObject::invokeMethod(recorder_,
+                                  [r = recorder_] { r->abort(QStringLiteral("emergency stop")); });
     emit message(tr("serial: EMERGENCY STOP — SAFE sent"));
 }
 
@@ -337,10 +332,15 @@ void SerialPanel::replotLive() {
 void SerialPanel::onProgress(qulonglong received, qulonglong dropped, qulonglong duplicates,
                              qulonglong malformed, qulonglong planned) {
     planned_ = planned;
-    const double remaining = static_cast<double>(planned - std::min(planned, received)) * samplePeriod_;
+    const double remaining =
+        static_cast<double>(planned - std::min(planned, received)) * samplePeriod_;
     counters_->setText(tr("received %1 / %2 · dropped %3 · duplicates %4 · malformed %5 · "
                           "elapsed %6 s · remaining %7 s")
-                           .arg(received).arg(planned).arg(dropped).arg(duplicates).arg(malformed)
+                           .arg(received)
+                           .arg(planned)
+                           .arg(dropped)
+                           .arg(duplicates)
+                           .arg(malformed)
                            .arg(elapsed_.elapsed() / 1000.0, 0, 'f', 1)
                            .arg(remaining, 0, 'f', 1));
 }

@@ -4,13 +4,13 @@
 /// record a run into a session, watch inputs, pressures and outputs live, stop it — and an
 /// emergency stop (Esc) that sends SAFE whatever is going on.
 ///
-/// The panel only displays and commands. The recording (kw::serial::Recorder with its
-/// SerialWorker) lives on a thread of its own; the panel talks to it with queued calls and
-/// hears back through its signals.
+/// The panel only displays and commands. The recording (kw::serial::Recorder with the serial
+/// port transport the panel builds for it) lives on a thread of its own, owned by the panel's
+/// RecorderThread; the panel talks to it with queued calls and hears back through its signals.
 #include "serial/Recorder.h"
+#include "serial/RecorderThread.h"
 
 #include <QElapsedTimer>
-#include <QThread>
 #include <QTimer>
 #include <QWidget>
 
@@ -88,11 +88,11 @@ private:
     QLabel* counters_ = nullptr;
     QLabel* status_ = nullptr;
 
-    QThread thread_;
-    kw::serial::Recorder* recorder_ = nullptr; ///< lives on thread_
+    kw::serial::RecorderThread recorderThread_{QStringLiteral("serial-recorder")};
+    kw::serial::Recorder* recorder_ = nullptr; ///< recorderThread_'s, lives on its thread
     bool ready_ = false;
     bool recording_ = false;
-    int inputs_ = 1;        ///< channels of the identified rig (preview before: 1)
+    int inputs_ = 1; ///< channels of the identified rig (preview before: 1)
     double samplePeriod_ = 0.1;
     QElapsedTimer elapsed_;
     QTimer replotTimer_;

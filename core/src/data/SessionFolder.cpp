@@ -1,6 +1,6 @@
 /// Session folders on disk: session.json plus one CSV per run (CONTRACT.md "Session on disk").
 #include "CsvTable.h"
-#include "NumberText.h"
+#include "RunCsvText.h"
 #include "RunFiles.h"
 #include "SessionJson.h"
 #include "koopman/Error.h"
@@ -26,14 +26,6 @@ std::string readText(const fs::path& file) {
     std::ostringstream text;
     text << in.rdbuf();
     return text.str();
-}
-
-std::vector<std::string> expectedHeader(const Session& s) {
-    std::vector<std::string> names{"t"};
-    for (const ChannelList* list : {&s.inputs, &s.outputs, &s.aux})
-        for (const Channel& c : *list)
-            names.push_back(c.name);
-    return names;
 }
 
 std::string joined(const std::vector<std::string>& names) {
@@ -114,7 +106,7 @@ Session loadSessionFolder(const fs::path& folderOrJson) {
                                         defaultName);
     s.folder = folder;
     s.source = folderOrJson;
-    const std::vector<std::string> expected = expectedHeader(s);
+    const std::vector<std::string> expected = detail::runCsvColumns(s);
     for (Run& run : s.runs)
         loadRunData(s, run, expected);
     validateSession(s);
@@ -163,16 +155,15 @@ void writeRunCsv(const Session& session, const Run& run, const fs::path& file) {
                          std::to_string(run.u.cols()) + " inputs, " + std::to_string(run.y.cols()) +
                          " outputs, " + std::to_string(run.aux.cols()) +
                          " aux) do not match the session's channels");
-    std::string text = joined(expectedHeader(session)) + "\n";
+    std::string text = detail::runCsvHeaderLine(session);
     text.reserve(text.size() + static_cast<std::size_t>(k * (1 + m + n + a)) * 20);
+    std::vector<double> row;
     for (Index r = 0; r < k; ++r) {
-        detail::appendNumber(text, run.t(r));
+        row.clear();
         for (const Matrix* block : {&run.u, &run.y, &run.aux})
-            for (Index c = 0; c < block->cols(); ++c) {
-                text += ',';
-                detail::appendNumber(text, (*block)(r, c));
-            }
-        text += '\n';
+            for (Index c = 0; c < block->cols(); ++c)
+                row.push_back((*block)(r, c));
+        detail::appendRunCsvRow(text, run.t(r), row.data(), row.size());
     }
     writeFileAtomically(file, text);
 }

@@ -2,6 +2,9 @@
 # (in-process, each on its own thread), and the virtual rig's protocol endpoint line by line.
 kw_add_test(test_virtual_rig_endpoint SOURCES VirtualRigEndpointTest.cpp LIBS koopman_serial
             LABELS app serial)
+# The recorder through its transport seam: replayed rig byte streams, no pty.
+kw_add_test(test_recorder_replay SOURCES RecorderReplayTest.cpp ReplayStreams.h LIBS koopman_serial
+            LABELS app serial TIMEOUT 120)
 kw_add_test(test_recorder_pty SOURCES RecorderPtyTest.cpp RigHarness.h LIBS koopman_serial
             LABELS app serial TIMEOUT 120)
 # The two commands as a user runs them: koopman-cli rig on a pty, koopman-cli record, Ctrl-C.

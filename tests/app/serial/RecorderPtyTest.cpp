@@ -13,8 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-using kwtest::LogEntry;
 using koopman::protocol::MessageKind;
+using kwtest::LogEntry;
 
 namespace {
 
@@ -129,8 +129,9 @@ private slots:
         const nlohmann::json rec = sessionJson(folder)["runs"][0]["recording"];
         QCOMPARE(rec["complete"].get<bool>(), true);
         QCOMPARE(rec["received"].get<int>(), 60);
-        QCOMPARE(rec["rig"].get<std::string>(),
-                 std::string("RIG proto=1 name=soft2d-virtual ts=0.1 inputs=1 pressures=1 outputs=1"));
+        QCOMPARE(
+            rec["rig"].get<std::string>(),
+            std::string("RIG proto=1 name=soft2d-virtual ts=0.1 inputs=1 pressures=1 outputs=1"));
     }
 
     void commandsFollowTheConformanceExcitation() {
@@ -241,11 +242,11 @@ private slots:
 
     void noRigOnThePortFailsWithOneLine() {
         kw::serial::RecordingPlan plan;
-        plan.port = QStringLiteral("/dev/does-not-exist-kw");
         plan.session = "/nonexistent-kw/session";
         plan.run = "x";
         plan.duration = 1;
-        kw::serial::Recorder recorder(plan);
+        kw::serial::Recorder recorder(plan, std::make_unique<kw::serial::SerialPortTransport>(
+                                                QStringLiteral("/dev/does-not-exist-kw")));
         QSignalSpy spy(&recorder, &kw::serial::Recorder::finished);
         recorder.start();
         QVERIFY(spy.count() == 1 || spy.wait(2000));

@@ -2,6 +2,8 @@
 // Runs a VirtualRigServer and a Recorder on threads of their own, as the CLI and the GUI do,
 // and reads back the rig's log. Header-only test support of tests/app/serial.
 #include "serial/Recorder.h"
+#include "serial/RecorderThread.h"
+#include "serial/SerialPortTransport.h"
 #include "serial/VirtualRigServer.h"
 
 #include "koopman/protocol/FrameParser.h"
@@ -57,12 +59,9 @@ public:
                                   Qt::BlockingQueuedConnection);
     }
     ~RigHarness() {
-        if (recorder) {
-            recorderThread.quit();
-            recorderThread.wait();
-        }
-        QMetaObject::invokeMethod(server.get(), [this] { server.reset(); },
-                                  Qt::BlockingQueuedConnection);
+        recording.release();
+        QMetaObject::invokeMethod(
+            server.get(), [this] { server.reset(); }, Qt::BlockingQueuedConnection);
         serverThread.quit();
         serverThread.wait();
     }
@@ -70,7 +69,6 @@ public:
     /// A plan recording into <tmp>/session from the served rig.
     kw::serial::RecordingPlan plan(double duration, double transition, std::uint64_t seed) const {
         kw::serial::RecordingPlan p;
-        p.port = server->devicePath();
         p.session = (dir.path() + QStringLiteral("/session")).toStdString();
         p.run = "rec";
         p.duration = duration;
@@ -79,14 +77,13 @@ public:
         return p;
     }
 
-    /// Records with `plan` and waits (up to `timeoutMs`) for the recorder to finish.
+    /// Records with `plan` from the served rig, over a serial port transport on the pty, and
+    /// waits (up to `timeoutMs`) for the recorder to finish.
     bool record(const kw::serial::RecordingPlan& plan, int timeoutMs = 20000) {
-        recorder = std::make_unique<kw::serial::Recorder>(plan);
-        recorder->moveToThread(&recorderThread);
-        QSignalSpy spy(recorder.get(), &kw::serial::Recorder::finished);
-        recorderThread.start();
-        QMetaObject::invokeMethod(recorder.get(), &kw::serial::Recorder::start,
-                                  Qt::QueuedConnection);
+        recorder = recording.launch(
+            plan, std::make_unique<kw::serial::SerialPortTransport>(server->devicePath()));
+        QSignalSpy spy(recorder, &kw::serial::Recorder::finished);
+        QMetaObject::invokeMethod(recorder, &kw::serial::Recorder::start, Qt::QueuedConnection);
         return spy.wait(timeoutMs) || spy.count() > 0;
     }
 
@@ -95,9 +92,9 @@ public:
     QTemporaryDir dir;
     QString logPath;
     QThread serverThread;
-    QThread recorderThread;
     std::unique_ptr<kw::serial::VirtualRigServer> server;
-    std::unique_ptr<kw::serial::Recorder> recorder;
+    kw::serial::RecorderThread recording;
+    kw::serial::Recorder* recorder = nullptr; ///< recording's, lives on its thread
 };
 
 } // namespace kwtest

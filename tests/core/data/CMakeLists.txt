@@ -1,5 +1,5 @@
-# Data layer suites: session load/save, CSV and .mat import, validation, parts, scaling,
-# delay embedding and snapshot pairs.
+# Data layer suites: session load/save, the recorder's store, CSV and .mat import, validation,
+# parts, scaling, delay embedding and snapshot pairs.
 kw_add_test(test_data_parts SOURCES PartsTest.cpp LIBS koopman_data LABELS core data)
 kw_add_test(test_data_scaling SOURCES ScalingTest.cpp LIBS koopman_data LABELS core data)
 kw_add_test(test_data_delay_embedding SOURCES DelayEmbeddingTest.cpp LIBS koopman_data
@@ -14,3 +14,5 @@ kw_add_test(test_data_session_validation SOURCES SessionValidationTest.cpp LIBS 
             LABELS core data)
 kw_add_test(test_data_csv_import SOURCES CsvImportTest.cpp LIBS koopman_data LABELS core data)
 kw_add_test(test_data_demo_session SOURCES DemoSessionTest.cpp LIBS koopman_data LABELS core data)
+kw_add_test(test_data_recording_store SOURCES RecordingStoreTest.cpp LIBS koopman_data
+            LABELS core data)

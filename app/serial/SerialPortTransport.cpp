@@ -1,24 +1,22 @@
-#include "serial/SerialWorker.h"
+#include "serial/SerialPortTransport.h"
 
 namespace kw::serial {
 
-SerialWorker::SerialWorker(QObject* parent) : QObject(parent), port_(this) {
-    clock_.start();
-    connect(&port_, &QSerialPort::readyRead, this, &SerialWorker::onReadyRead);
-    connect(&port_, &QSerialPort::errorOccurred, this, &SerialWorker::onError);
+SerialPortTransport::SerialPortTransport(QString port, int baud, QObject* parent)
+    : ByteTransport(parent), portName_(std::move(port)), baud_(baud), port_(this) {
+    connect(&port_, &QSerialPort::readyRead, this, &SerialPortTransport::onReadyRead);
+    connect(&port_, &QSerialPort::errorOccurred, this, &SerialPortTransport::onError);
 }
 
-SerialWorker::~SerialWorker() {
+SerialPortTransport::~SerialPortTransport() {
     // No signals into a half-destroyed owner.
     disconnect(&port_, nullptr, this, nullptr);
     if (port_.isOpen())
         port_.close();
 }
 
-double SerialWorker::now() const { return static_cast<double>(clock_.nsecsElapsed()) * 1e-9; }
-
-QString SerialWorker::describeOpenError(QSerialPort::SerialPortError error, const QString& port,
-                                        const QString& detail) {
+QString SerialPortTransport::describeOpenError(QSerialPort::SerialPortError error,
+                                               const QString& port, const QString& detail) {
     switch (error) {
     case QSerialPort::PermissionError:
         return QStringLiteral("permission denied opening %1 (%2): add your user to the "
@@ -31,18 +29,18 @@ QString SerialWorker::describeOpenError(QSerialPort::SerialPortError error, cons
     }
 }
 
-void SerialWorker::open(const QString& port, int baud) {
+void SerialPortTransport::open() {
     if (port_.isOpen())
         close();
     failing_ = false;
-    port_.setPortName(port);
-    port_.setBaudRate(baud);
+    port_.setPortName(portName_);
+    port_.setBaudRate(baud_);
     port_.setDataBits(QSerialPort::Data8);
     port_.setParity(QSerialPort::NoParity);
     port_.setStopBits(QSerialPort::OneStop);
     port_.setFlowControl(QSerialPort::NoFlowControl);
     if (!port_.open(QIODevice::ReadWrite)) {
-        const QString reason = describeOpenError(port_.error(), port, port_.errorString());
+        const QString reason = describeOpenError(port_.error(), portName_, port_.errorString());
         port_.clearError();
         emit openFailed(reason);
         return;
@@ -51,32 +49,32 @@ void SerialWorker::open(const QString& port, int baud) {
     emit opened();
 }
 
-void SerialWorker::send(const QByteArray& bytes) {
+void SerialPortTransport::send(const QByteArray& bytes) {
     if (port_.isOpen())
         port_.write(bytes);
 }
 
-void SerialWorker::sendNow(const QByteArray& bytes, int timeoutMs) {
+void SerialPortTransport::sendNow(const QByteArray& bytes, int timeoutMs) {
     if (!port_.isOpen())
         return;
     port_.write(bytes);
     port_.waitForBytesWritten(timeoutMs);
 }
 
-void SerialWorker::close() {
+void SerialPortTransport::close() {
     if (!port_.isOpen())
         return;
     port_.close();
     emit closed();
 }
 
-void SerialWorker::onReadyRead() {
+void SerialPortTransport::onReadyRead() {
     const QByteArray bytes = port_.readAll();
     if (!bytes.isEmpty())
-        emit chunkReceived(bytes, now());
+        emit bytesArrived(bytes, now());
 }
 
-void SerialWorker::onError(QSerialPort::SerialPortError error) {
+void SerialPortTransport::onError(QSerialPort::SerialPortError error) {
     if (error == QSerialPort::NoError || error == QSerialPort::TimeoutError || failing_ ||
         !port_.isOpen())
         return;
@@ -85,9 +83,11 @@ void SerialWorker::onError(QSerialPort::SerialPortError error) {
     // samples in them are whole and belong to the run.
     const QByteArray rest = port_.readAll();
     if (!rest.isEmpty())
-        emit chunkReceived(rest, now());
+        emit bytesArrived(rest, now());
+    if (!port_.isOpen())
+        return; // those bytes ended the run and its owner closed the port
     const QString reason =
-        QStringLiteral("serial port %1 failed: %2").arg(port_.portName(), port_.errorString());
+        QStringLiteral("serial port %1 failed: %2").arg(portName_, port_.errorString());
     port_.close();
     port_.clearError();
     emit closed();

@@ -1,0 +1,298 @@
+// The recorder driven through the transport seam by replayed rig byte streams, no rig and no
+// pty: a good run, a CRC-bad line, a dropped sample, a disconnect, a watchdog stop and a rig
+// that falls silent. After each the session opens, its rows are the S lines the stream
+// carried, the counts and gaps are right, and the U commands the recorder wrote are METHOD.md
+// §9's excitation. Every stream is also played cut into odd chunks and byte by byte: what is
+// recorded never depends on how the bytes arrive.
+#include "ReplayStreams.h"
+#include "TestSupport.h"
+
+#include "koopman/data/SessionIo.h"
+#include "koopman/rigs/Excitation.h"
+#include "serial/Recorder.h"
+#include "serial/ReplayTransport.h"
+
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+using koopman::protocol::Message;
+using koopman::protocol::MessageKind;
+using kwtest::RigStream;
+
+namespace {
+
+constexpr double kTransition = 2.0;
+constexpr std::uint64_t kSeed = 7;
+
+/// One replayed recording: the stream saved to a file, played into a Recorder on this thread.
+struct Replay {
+    QTemporaryDir dir;
+    kw::serial::RecordingOutcome outcome;
+    QByteArray written;
+    std::string folder;
+
+    bool run(const RigStream& stream, double duration, kw::serial::ReplayOptions options = {},
+             double silenceLimit = 5.0) {
+        const QString file = dir.filePath(QStringLiteral("rig.bytes"));
+        if (!stream.save(file))
+            return false;
+        folder = dir.filePath(QStringLiteral("session")).toStdString();
+        kw::serial::RecordingPlan plan;
+        plan.session = folder;
+        plan.run = "replayed";
+        plan.duration = duration;
+        plan.transition = kTransition;
+        plan.seed = kSeed;
+        plan.silenceLimit = silenceLimit;
+        auto transport = std::make_unique<kw::serial::ReplayTransport>(file, options);
+        kw::serial::ReplayTransport* replay = transport.get();
+        kw::serial::Recorder recorder(plan, std::move(transport));
+        QSignalSpy finished(&recorder, &kw::serial::Recorder::finished);
+        recorder.start();
+        if (finished.count() == 0 && !finished.wait(15000))
+            return false;
+        outcome = recorder.outcome();
+        written = replay->written();
+        return true;
+    }
+
+    [[nodiscard]] nlohmann::json recording() const {
+        std::ifstream in(folder + "/session.json");
+        return nlohmann::json::parse(in)["runs"][0]["recording"];
+    }
+};
+
+std::vector<Message> ofKind(const std::vector<Message>& lines, MessageKind kind) {
+    std::vector<Message> out;
+    for (const Message& m : lines)
+        if (m.kind == kind)
+            out.push_back(m);
+    return out;
+}
+
+/// The session opens and its one run holds exactly `rows` (the stream's whole S lines below
+/// the plan), in order; its gaps are `gaps`.
+void checkSession(const Replay& r, const std::vector<Message>& rows,
+                  const std::vector<std::size_t>& gaps) {
+    const koopman::Session session = koopman::loadSession(r.folder);
+    QCOMPARE(session.runs.size(), std::size_t(1));
+    const koopman::Run& run = session.runs.front();
+    QCOMPARE(run.samples(), static_cast<koopman::Index>(rows.size()));
+    for (koopman::Index i = 0; i < run.samples(); ++i) {
+        const Message& s = rows[static_cast<std::size_t>(i)];
+        QCOMPARE(run.t(i), s.tMs / 1000.0);
+        QCOMPARE(run.u(i, 0), s.values[0]);   // the duty the rig reported
+        QCOMPARE(run.aux(i, 0), s.values[1]); // its pressure
+        QCOMPARE(run.y(i, 0), s.values[2]);   // its output
+    }
+    QCOMPARE(run.gaps, gaps);
+    QCOMPARE(session.aux.front().name, std::string("chamber"));
+}
+
+/// The host's lines: SAFE and HELLO first; U 0 before START; then U k+1 after each recorded
+/// S k inside the plan, valued at t = (k+1)·ts; SAFE last while the link was still up.
+void checkCommands(const Replay& r, const std::vector<Message>& rows, std::size_t planned,
+                   bool linkUpAtTheEnd = true) {
+    const std::vector<Message> host = kwtest::hostLines(r.written);
+    QVERIFY(host.size() >= 4);
+    QVERIFY(host[0].kind == MessageKind::Safe);
+    QVERIFY(host[1].kind == MessageKind::Hello);
+    QVERIFY((host.back().kind == MessageKind::Safe) == linkUpAtTheEnd);
+    std::size_t start = 0;
+    while (start < host.size() && host[start].kind != MessageKind::Start)
+        ++start;
+    QVERIFY2(start < host.size(), "no START");
+    QVERIFY(host[start - 1].kind == MessageKind::Update);
+    QCOMPARE(host[start - 1].k, std::uint32_t(0));
+
+    std::vector<std::uint32_t> expected{0};
+    for (const Message& s : rows)
+        if (s.k + 1 < planned)
+            expected.push_back(s.k + 1);
+    const std::vector<Message> updates = ofKind(host, MessageKind::Update);
+    QCOMPARE(updates.size(), expected.size());
+    const koopman::Excitation excitation(1, RigStream::dutyMin(), RigStream::dutyMax(), kTransition,
+                                         kSeed);
+    for (std::size_t i = 0; i < updates.size(); ++i) {
+        QCOMPARE(updates[i].k, expected[i]);
+        QCOMPARE(updates[i].values.size(), std::size_t(1));
+        QCOMPARE(updates[i].values[0], excitation.value(0, double(expected[i]) * 0.1));
+    }
+}
+
+/// The ways a stream is cut: all at once, 7 bytes every 2 ms, byte by byte.
+std::vector<kw::serial::ReplayOptions> cuts() {
+    kw::serial::ReplayOptions whole, odd, bytes;
+    odd.chunkBytes = 7;
+    odd.intervalMs = 2;
+    bytes.chunkBytes = 1;
+    return {whole, odd, bytes};
+}
+
+} // namespace
+
+class RecorderReplayTest : public QObject {
+    Q_OBJECT
+private slots:
+    void goodRun() {
+        RigStream stream;
+        stream.noise("\xff\xfe garbage after a reset\n").handshake().samples(0, 30).stopped();
+        for (const kw::serial::ReplayOptions& cut : cuts()) {
+            Replay r;
+            QVERIFY(r.run(stream, 3.0, cut)); // 30 samples
+            QVERIFY2(r.outcome.complete, r.outcome.reason.c_str());
+            QCOMPARE(r.outcome.reason, std::string("planned samples recorded"));
+            QCOMPARE(r.outcome.plannedSamples, std::size_t(30));
+            QCOMPARE(r.outcome.counts.received, std::size_t(30));
+            QCOMPARE(r.outcome.counts.dropped, std::size_t(0));
+            QCOMPARE(r.outcome.counts.duplicates, std::size_t(0));
+            QCOMPARE(r.outcome.counts.malformed,
+                     std::size_t(0)); // noise before START is not counted
+            QCOMPARE(r.outcome.rigLine, koopman::protocol::rigPayload(stream.identity()));
+            checkSession(r, stream.sent(), {});
+            checkCommands(r, stream.sent(), 30);
+            QCOMPARE(ofKind(kwtest::hostLines(r.written), MessageKind::Stop).size(),
+                     std::size_t(1));
+            const nlohmann::json rec = r.recording();
+            QCOMPARE(rec["complete"].get<bool>(), true);
+            QCOMPARE(rec["received"].get<int>(), 30);
+            QCOMPARE(rec["malformed"].get<int>(), 0);
+        }
+    }
+
+    void crcBadLineIsCountedAndBecomesAGap() {
+        RigStream stream;
+        stream.handshake().samples(0, 10).corruptSample(10).samples(11, 20).stopped();
+        for (const kw::serial::ReplayOptions& cut : cuts()) {
+            Replay r;
+            QVERIFY(r.run(stream, 2.0, cut));
+            QVERIFY2(r.outcome.complete, r.outcome.reason.c_str());
+            QCOMPARE(r.outcome.counts.received, std::size_t(19));
+            QCOMPARE(r.outcome.counts.malformed, std::size_t(1));
+            QCOMPARE(r.outcome.counts.dropped, std::size_t(1));
+            QCOMPARE(r.outcome.gaps, std::vector<std::size_t>{9});
+            checkSession(r, stream.sent(), {9});
+            checkCommands(r, stream.sent(), 20); // no U 11: S 10 never arrived whole
+            const nlohmann::json rec = r.recording();
+            QCOMPARE(rec["malformed"].get<int>(), 1);
+            QCOMPARE(rec["dropped"].get<int>(), 1);
+        }
+    }
+
+    void droppedSampleIsAGapNeverInvented() {
+        RigStream stream;
+        stream.handshake().samples(0, 17).samples(18, 20).sample(18).stopped(); // 17 lost, 18 twice
+        for (const kw::serial::ReplayOptions& cut : cuts()) {
+            Replay r;
+            QVERIFY(r.run(stream, 2.0, cut));
+            QVERIFY2(r.outcome.complete, r.outcome.reason.c_str());
+            QCOMPARE(r.outcome.counts.received, std::size_t(19));
+            QCOMPARE(r.outcome.counts.dropped, std::size_t(1));
+            QCOMPARE(r.outcome.counts.duplicates, std::size_t(0)); // the run ended at S 19
+            QCOMPARE(r.outcome.counts.malformed, std::size_t(0));
+            QCOMPARE(r.outcome.gaps, std::vector<std::size_t>{16});
+            std::vector<Message> rows(stream.sent().begin(), stream.sent().end() - 1);
+            checkSession(r, rows, {16});
+            checkCommands(r, rows, 20);
+            QCOMPARE(r.recording()["dropped"].get<int>(), 1);
+        }
+    }
+
+    void duplicateIsCountedNotRecorded() {
+        RigStream stream;
+        stream.handshake().samples(0, 6).sample(4).samples(6, 10).stopped();
+        Replay r;
+        QVERIFY(r.run(stream, 1.0));
+        QVERIFY2(r.outcome.complete, r.outcome.reason.c_str());
+        QCOMPARE(r.outcome.counts.received, std::size_t(10));
+        QCOMPARE(r.outcome.counts.duplicates, std::size_t(1));
+        std::vector<Message> rows = stream.sent();
+        rows.erase(rows.begin() + 6);
+        checkSession(r, rows, {});
+        checkCommands(r, rows, 10);
+    }
+
+    void disconnectInTheMiddleKeepsEverySample() {
+        RigStream stream;
+        stream.handshake().samples(0, 15).noise("S 15 1500 51.2 7"); // cut inside a line
+        for (const kw::serial::ReplayOptions& cut : cuts()) {
+            Replay r;
+            QVERIFY(r.run(stream, 5.0, cut)); // 50 planned
+            QVERIFY(!r.outcome.complete);
+            QVERIFY(r.outcome.runCreated);
+            QVERIFY2(r.outcome.reason.rfind("disconnected: replay of ", 0) == 0,
+                     r.outcome.reason.c_str());
+            QCOMPARE(r.outcome.counts.received, std::size_t(15));
+            QCOMPARE(r.outcome.counts.malformed, std::size_t(0));
+            checkSession(r, stream.sent(), {});
+            checkCommands(r, stream.sent(), 50, false); // SAFE cannot reach a pulled cable
+            const nlohmann::json rec = r.recording();
+            QCOMPARE(rec["complete"].get<bool>(), false);
+            QCOMPARE(rec["received"].get<int>(), 15);
+        }
+    }
+
+    void watchdogStopEndsTheRunIncomplete() {
+        RigStream stream;
+        stream.handshake().samples(0, 8).rigError(5, "watchdog").stopped();
+        Replay r;
+        QVERIFY(r.run(stream, 2.0));
+        QVERIFY(!r.outcome.complete);
+        QCOMPARE(r.outcome.reason, std::string("the rig's watchdog stopped it (E 5 watchdog)"));
+        QCOMPARE(r.outcome.counts.received, std::size_t(8));
+        checkSession(r, stream.sent(), {});
+        QCOMPARE(r.recording()["complete"].get<bool>(), false);
+    }
+
+    void silentRigIsGivenUp() {
+        RigStream stream;
+        stream.handshake().samples(0, 5);
+        kw::serial::ReplayOptions open;
+        open.disconnectAtEnd = false; // the link stays, the rig says nothing more
+        Replay r;
+        QVERIFY(r.run(stream, 2.0, open, 0.5));
+        QVERIFY(!r.outcome.complete);
+        QVERIFY2(r.outcome.reason.rfind("no sample from the rig for ", 0) == 0,
+                 r.outcome.reason.c_str());
+        QCOMPARE(r.outcome.stalls, std::size_t(1));
+        QCOMPARE(r.outcome.counts.received, std::size_t(5));
+        checkSession(r, stream.sent(), {});
+    }
+
+    void hostBytesAreAlsoWrittenToAFile() {
+        RigStream stream;
+        stream.handshake().samples(0, 5).stopped();
+        Replay r;
+        kw::serial::ReplayOptions options;
+        options.writtenPath = r.dir.filePath(QStringLiteral("host.bytes"));
+        QVERIFY(r.run(stream, 0.5, options));
+        QVERIFY2(r.outcome.complete, r.outcome.reason.c_str());
+        QFile f(options.writtenPath);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        QCOMPARE(f.readAll(), r.written);
+    }
+
+    void missingReplayFileIsOneLineAndNoRun() {
+        kw::serial::RecordingPlan plan;
+        QTemporaryDir dir;
+        plan.session = dir.filePath(QStringLiteral("session")).toStdString();
+        plan.run = "x";
+        plan.duration = 1;
+        kw::serial::Recorder recorder(plan, std::make_unique<kw::serial::ReplayTransport>(
+                                                dir.filePath(QStringLiteral("none.bytes"))));
+        QSignalSpy finished(&recorder, &kw::serial::Recorder::finished);
+        recorder.start();
+        QVERIFY(finished.count() == 1 || finished.wait(2000));
+        QVERIFY(!recorder.outcome().runCreated);
+        QVERIFY2(recorder.outcome().reason.find("none.bytes") != std::string::npos,
+                 recorder.outcome().reason.c_str());
+        QVERIFY(!QFile::exists(dir.filePath(QStringLiteral("session"))));
+    }
+};
+
+QTEST_GUILESS_MAIN(RecorderReplayTest)
+#include "RecorderReplayTest.moc"

@@ -1,5 +1,5 @@
-# libkoopman-*: the numerical core. Eigen, nlohmann-json, matio and std; QtCore only for the
-# plugin interface headers (Q_DECLARE_INTERFACE). No widgets, ever.
+# libkoopman-*: the numerical core. Eigen, nlohmann-json, matio, OpenBLAS/LAPACKE and std;
+# QtCore only for the plugin interface headers (Q_DECLARE_INTERFACE). No widgets, ever.
 #
 # One shared library per concern, linked in the direction of the dependencies:
 #   data (+prep) <- lifting <- models <- evaluation ;  data <- rigs ;  protocol (freestanding)
@@ -38,7 +38,12 @@ kw_core_library(koopman_data data prep
     PUBLIC_DEPS Eigen3::Eigen nlohmann_json::nlohmann_json
     PRIVATE_DEPS PkgConfig::MATIO)
 kw_core_library(koopman_lifting lifting PUBLIC_DEPS koopman_data)
-kw_core_library(koopman_models models plugin PUBLIC_DEPS koopman_lifting)
+# The fit's dense kernels (Gram, cross products, eigen and Cholesky solves) run on Debian's
+# OpenBLAS, which picks the CPU's kernels at run time, and LAPACKE (models/Blas.cpp).
+pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+kw_core_library(koopman_models models plugin PUBLIC_DEPS koopman_lifting
+    PRIVATE_DEPS PkgConfig::OPENBLAS PkgConfig::LAPACKE)
 kw_core_library(koopman_evaluation evaluation PUBLIC_DEPS koopman_models Qt6::Core)
 kw_core_library(koopman_rigs rigs PUBLIC_DEPS koopman_data)
 kw_core_library(koopman_protocol protocol)

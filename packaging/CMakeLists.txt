@@ -4,5 +4,5 @@ install(FILES koopman-workbench.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/app
 set(CPACK_PACKAGE_NAME "koopman-workbench")
 set(CPACK_PACKAGE_CONTACT "Koopman Workbench developers")
 set(CPACK_GENERATOR "TGZ")
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "libqt6widgets6, libqt6serialport6, libqt6svg6, libqcustomplot2.1-qt6, libmatio11")
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libqt6widgets6, libqt6serialport6, libqt6svg6, libqcustomplot2.1-qt6, libmatio11, libopenblas0, liblapacke")
 include(CPack)

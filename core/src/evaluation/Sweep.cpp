@@ -3,7 +3,9 @@
 #include "koopman/Error.h"
 #include "koopman/evaluation/MemoryBudget.h"
 #include "koopman/evaluation/ParallelFor.h"
+#include "koopman/models/BlasThreads.h"
 
+#include <algorithm>
 #include <chrono>
 #include <exception>
 #include <map>
@@ -262,6 +264,14 @@ SweepResult runSweep(const Session& session, const SweepRequest& request,
     std::mutex mutex; // guards done, leaders, the progress callback and model handovers
     std::map<GroupKey, SweepCell*> leaders;
     std::vector<char> ran(result.cells.size(), 0);
+
+    // Cells and BLAS threads share the cores: w parallel cells run on ⌊cores / w⌋ BLAS
+    // threads each (never more than the BLAS would use alone), so the sweep never
+    // oversubscribes the machine and a sweep of one cell at a time uses every core.
+    const int workers = std::max(
+        1, std::min(workerCount(request.jobs), static_cast<int>(result.cells.size())));
+    const ScopedBlasThreads cellBlasThreads(
+        std::min(blasThreads(), blasThreadsPerCell(workerCount(0), workers)));
 
     // One runFit per cell does both fits of METHOD.md §8: the hold-out fit that ranks the
     // degree (test parts never take part) and the fit on all training data whose numbers

@@ -1,6 +1,7 @@
 #include "koopman/models/GramAccumulator.h"
 
 #include "koopman/Error.h"
+#include "koopman/models/Blas.h"
 
 #include <string>
 
@@ -16,13 +17,14 @@ void GramAccumulator::add(const Eigen::Ref<const Matrix>& regressor,
         regressor.rows() != target.rows())
         throw NumericalError("GramAccumulator: block of " + std::to_string(regressor.rows()) +
                              " x " + std::to_string(regressor.cols()) + " regressor and " +
-                             std::to_string(target.rows()) + " x " +
-                             std::to_string(target.cols()) + " target does not fit");
+                             std::to_string(target.rows()) + " x " + std::to_string(target.cols()) +
+                             " target does not fit");
+    using blas::Op;
     if (update_ == GramUpdate::RankUpdate)
-        gram_.selfadjointView<Eigen::Lower>().rankUpdate(regressor.transpose());
+        blas::syrkLower(Op::Transpose, regressor, gram_, 1.0);
     else
-        gram_.noalias() += regressor.transpose() * regressor;
-    cross_.noalias() += regressor.transpose() * target;
+        blas::gemm(Op::Transpose, regressor, Op::None, regressor, gram_, 1.0, 1.0);
+    blas::gemm(Op::Transpose, regressor, Op::None, target, cross_, 1.0, 1.0);
     rows_ += regressor.rows();
 }
 

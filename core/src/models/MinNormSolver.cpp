@@ -1,9 +1,9 @@
 #include "koopman/models/MinNormSolver.h"
 
 #include "koopman/Error.h"
+#include "koopman/models/Blas.h"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <string>
@@ -20,9 +20,9 @@ void throwIfCancelled(CancelFlag cancel) {
 Matrix solveRidge(const Matrix& gram, const Matrix& cross, double ridge) {
     Matrix shifted = gram.selfadjointView<Eigen::Lower>();
     shifted.diagonal().array() += ridge;
-    Eigen::LLT<Matrix> llt(shifted);
-    if (llt.info() == Eigen::Success)
-        return llt.solve(cross);
+    Matrix x = cross;
+    if (blas::choleskySolve(Matrix(shifted), x))
+        return x;
     // G + λI is positive definite in exact arithmetic; LDLT copes when rounding of a huge G
     // swamps a tiny λ.
     Eigen::LDLT<Matrix> ldlt(shifted);
@@ -33,24 +33,24 @@ Matrix solveRidge(const Matrix& gram, const Matrix& cross, double ridge) {
 }
 
 Matrix solveMinNorm(const Matrix& gram, const Matrix& cross) {
-    Eigen::SelfAdjointEigenSolver<Matrix> eig(gram, Eigen::ComputeEigenvectors);
-    if (eig.info() != Eigen::Success)
-        throw NumericalError("eigen-decomposition of the " + std::to_string(gram.rows()) +
-                             " x " + std::to_string(gram.cols()) + " Gram matrix failed");
-    const Vector& lambda = eig.eigenvalues(); // ascending
-    const double lambdaMax = lambda.size() > 0 ? lambda(lambda.size() - 1) : 0.0;
-    Vector inverse = Vector::Zero(lambda.size());
-    if (lambdaMax > 0.0) {
-        const double cutoff = kGramEigenvalueCutoff * lambdaMax;
-        for (Index i = 0; i < lambda.size(); ++i)
-            if (lambda(i) >= cutoff)
-                inverse(i) = 1.0 / lambda(i);
-    }
-    const Matrix& v = eig.eigenvectors();
-    // V Λ⁺ Vᵀ C without forming G⁺ (cheaper when C has fewer columns than G).
-    Matrix projected = v.transpose() * cross;
-    projected = inverse.asDiagonal() * projected;
-    return v * projected;
+    // Λ⁺: eigenvalues below kGramEigenvalueCutoff · λ_max count as zero (METHOD.md §6).
+    const auto pseudoInverse = [](const Vector& lambda) { // ascending
+        const double lambdaMax = lambda.size() > 0 ? lambda(lambda.size() - 1) : 0.0;
+        Vector inverse = Vector::Zero(lambda.size());
+        if (lambdaMax > 0.0) {
+            const double cutoff = kGramEigenvalueCutoff * lambdaMax;
+            for (Index i = 0; i < lambda.size(); ++i)
+                if (lambda(i) >= cutoff)
+                    inverse(i) = 1.0 / lambda(i);
+        }
+        return inverse;
+    };
+    // V Λ⁺ Vᵀ C without forming G⁺.
+    Matrix x;
+    if (!blas::symmetricSpectralSolve(gram, cross, pseudoInverse, x))
+        throw NumericalError("eigen-decomposition of the " + std::to_string(gram.rows()) + " x " +
+                             std::to_string(gram.cols()) + " Gram matrix failed");
+    return x;
 }
 
 Matrix fitGramForm(const RegressionProblem& problem, const LeastSquaresOptions& options) {
@@ -82,10 +82,10 @@ Matrix fitKernelForm(const RegressionProblem& problem, const LeastSquaresOptions
             throwIfCancelled(options.cancel);
             const Index nj = std::min(block, k - j0);
             problem.regressorBlock(j0, nj, rj); // recomputed: R is never stored whole
-            kernel.block(i0, j0, ni, nj).noalias() = ri * rj.transpose();
+            blas::gemm(blas::Op::None, ri, blas::Op::Transpose, rj, kernel.block(i0, j0, ni, nj));
         }
         throwIfCancelled(options.cancel);
-        kernel.block(i0, i0, ni, ni).triangularView<Eigen::Lower>() = ri * ri.transpose();
+        blas::syrkLower(blas::Op::None, ri, kernel.block(i0, i0, ni, ni), 0.0);
     }
 
     // X = (R Rᵀ)⁺ T. T is gathered whole: it is K x targetDim, the size of X anyway.
@@ -104,7 +104,7 @@ Matrix fitKernelForm(const RegressionProblem& problem, const LeastSquaresOptions
         throwIfCancelled(options.cancel);
         const Index ni = std::min(block, k - i0);
         problem.regressorBlock(i0, ni, ri);
-        w.noalias() += x.middleRows(i0, ni).transpose() * ri;
+        blas::gemm(blas::Op::Transpose, x.middleRows(i0, ni), blas::Op::None, ri, w, 1.0, 1.0);
     }
     return w;
 }

@@ -7,7 +7,9 @@
 #include "koopman/Error.h"
 #include "koopman/data/SessionIo.h"
 #include "koopman/evaluation/FitRunner.h"
+#include "koopman/evaluation/ParallelFor.h"
 #include "koopman/evaluation/Sweep.h"
+#include "koopman/models/BlasThreads.h"
 #include "registry/PluginRegistry.h"
 
 #include <QtTest>
@@ -241,6 +243,27 @@ private slots:
         QCOMPARE(done, (std::vector<int>{1, 2, 3, 4}));
         QCOMPARE(result.cells.size(), std::size_t(4));
         QVERIFY(std::count(labels.begin(), labels.end(), "ssm d=1") == 1);
+    }
+
+    // Parallel cells share the cores with the BLAS: inside the sweep every cell sees
+    // ⌊cores / workers⌋ BLAS threads, and the count a lone fit uses comes back afterwards.
+    void parallelCellsShareTheCoresWithTheBlas() {
+        SweepRequest r;
+        r.bases = {"monomial"};
+        r.models = {"linear"};
+        r.degreeFrom = 1;
+        r.degreeTo = 3;
+        r.jobs = 2;
+        const int before = koopman::blasThreads();
+        std::vector<int> seen;
+        (void)koopman::runSweep(session_, r, lookup_, [&](int, int, const std::string&) {
+            seen.push_back(koopman::blasThreads());
+        });
+        const int expected =
+            std::min(before, koopman::blasThreadsPerCell(koopman::workerCount(0), 2));
+        QCOMPARE(seen, std::vector<int>(3, expected));
+        QVERIFY(2 * expected <= std::max(2, koopman::workerCount(0)));
+        QCOMPARE(koopman::blasThreads(), before);
     }
 
     void delayRangeAddsOneSsmPerDelayCount() {

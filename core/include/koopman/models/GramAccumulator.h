@@ -9,8 +9,8 @@ namespace koopman {
 /// How a block is added to the Gram. Both give the same matrix up to rounding; which is faster
 /// depends on the block shape (tests/bench/models measures it).
 enum class GramUpdate {
-    RankUpdate, ///< selfadjointView<Lower>().rankUpdate(Rᵀ): the lower triangle only (SYRK)
-    Gemm        ///< G += RᵀR as a full general product
+    RankUpdate, ///< DSYRK: the lower triangle only, half the flops
+    Gemm        ///< G += RᵀR as a full general product (DGEMM)
 };
 
 class GramAccumulator {

@@ -1,0 +1,51 @@
+#pragma once
+/// @file Blas.h
+/// @brief The dense kernels of a fit on the machine's optimized BLAS and LAPACK (OpenBLAS and
+/// LAPACKE, dispatched on the CPU at run time): the Gram's rank updates, the cross products,
+/// the symmetric eigen-decomposition and the Cholesky solve. Called directly rather than
+/// through EIGEN_USE_BLAS so that no other Eigen code (or plugin) changes with the build.
+#include "koopman/Types.h"
+
+#include <functional>
+
+namespace koopman::blas {
+
+/// Whether an operand enters a product as it is or transposed.
+enum class Op { None, Transpose };
+
+/// C = alpha · op(A) op(B) + beta · C (DGEMM). Throws NumericalError when the shapes disagree.
+void gemm(Op opA, const Eigen::Ref<const Matrix>& a, Op opB, const Eigen::Ref<const Matrix>& b,
+          Eigen::Ref<Matrix> c, double alpha = 1.0, double beta = 0.0);
+
+/// lower(C) = AᵀA + beta · C for op = Transpose (the Gram of A's rows), A Aᵀ + beta · C for
+/// op = None (DSYRK). The strict upper triangle of C is not touched.
+void syrkLower(Op op, const Eigen::Ref<const Matrix>& a, Eigen::Ref<Matrix> c, double beta);
+
+/// Eigenvalues (ascending) and orthonormal eigenvectors (columns) of a symmetric matrix.
+struct SymmetricEigen {
+    Vector values;
+    Matrix vectors;
+};
+
+/// The eigen-decomposition of the symmetric matrix whose lower triangle `a` holds (LAPACK
+/// DSYEVR, all eigenpairs; `a` is consumed as workspace). False when LAPACK reports failure.
+[[nodiscard]] bool symmetricEigen(Matrix&& a, SymmetricEigen& out);
+
+/// Weights f(λ) for the ascending eigenvalues λ of a symmetric matrix.
+using SpectralWeights = std::function<Vector(const Vector& ascendingEigenvalues)>;
+
+/// X = V diag(f(Λ)) Vᵀ C for the eigen-decomposition A = V Λ Vᵀ of the symmetric matrix whose
+/// lower triangle `a` holds: with f(λ) = 1/λ on the kept eigenvalues, the pseudo-inverse
+/// applied to C. The eigenvalues are DSYEVR's (Householder tridiagonalization, then MRRR).
+/// When C has fewer than half as many columns as A, V is never formed: the Householder
+/// reflectors and the tridiagonal's eigenvectors are applied to C instead, which saves the
+/// 2n³ back-transformation. False when LAPACK reports failure.
+[[nodiscard]] bool symmetricSpectralSolve(const Matrix& a, const Matrix& c,
+                                          const SpectralWeights& weights, Matrix& x);
+
+/// X = A⁻¹ B for the symmetric positive-definite A whose lower triangle `a` holds (DPOTRF,
+/// DPOTRS), overwriting `b` with X. False (b unchanged) when A is not numerically positive
+/// definite; `a` is consumed.
+[[nodiscard]] bool choleskySolve(Matrix&& a, Matrix& b);
+
+} // namespace koopman::blas

@@ -1,5 +1,6 @@
 #include "BenchSupport.h"
 
+#include "koopman/models/Blas.h"
 #include "koopman/models/MinNormSolver.h"
 #include "koopman/rigs/RigSession.h"
 #include "registry/PluginRegistry.h"
@@ -24,12 +25,14 @@ double seconds(Clock::time_point from) {
 } // namespace
 
 const koopman::Session& soft2dSession() {
-    static const koopman::Session s = koopman::simulateSession(koopman::defaultSimulationPlan("soft2d"));
+    static const koopman::Session s =
+        koopman::simulateSession(koopman::defaultSimulationPlan("soft2d"));
     return s;
 }
 
 const koopman::Session& soft3dSession() {
-    static const koopman::Session s = koopman::simulateSession(koopman::defaultSimulationPlan("soft3d"));
+    static const koopman::Session s =
+        koopman::simulateSession(koopman::defaultSimulationPlan("soft3d"));
     return s;
 }
 
@@ -43,7 +46,37 @@ const koopman::PluginLookup& plugins() {
     return lookup;
 }
 
-double gemmRate() {
+const BlasRates& blasRates() {
+    static const BlasRates rates = [] {
+        using koopman::blas::Op;
+        const auto best = [](const auto& run) {
+            double fastest = 1e300;
+            for (int i = 0; i < 3; ++i) {
+                const auto start = Clock::now();
+                run();
+                fastest = std::min(fastest, seconds(start));
+            }
+            return fastest;
+        };
+        BlasRates r;
+        const koopman::Index k = 4096, n = 1024, g = 2000;
+        const koopman::Matrix block = koopman::Matrix::Random(k, n);
+        koopman::Matrix gram = koopman::Matrix::Zero(n, n);
+        r.syrk = double(k) * double(n) * double(n) /
+                 best([&] { koopman::blas::syrkLower(Op::Transpose, block, gram, 0.0); });
+        const koopman::Matrix a = koopman::Matrix::Random(g, g);
+        const koopman::Matrix b = koopman::Matrix::Random(g, g);
+        koopman::Matrix c(g, g);
+        r.gemm = 2.0 * double(g) * double(g) * double(g) /
+                 best([&] { koopman::blas::gemm(Op::None, a, Op::None, b, c); });
+        benchmark::DoNotOptimize(gram.data());
+        benchmark::DoNotOptimize(c.data());
+        return r;
+    }();
+    return rates;
+}
+
+double eigenGemmRate() {
     static const double rate = [] {
         const koopman::Index n = 2000;
         const koopman::Matrix a = koopman::Matrix::Random(n, n);
@@ -75,6 +108,12 @@ double gramSolveSeconds(koopman::Index n, koopman::Index targets) {
     const double s = seconds(start);
     benchmark::DoNotOptimize(x.data());
     return cache[key] = s;
+}
+
+double gramFormBoundSeconds(double k, double n, double t) {
+    const BlasRates& rates = blasRates();
+    return k * n * n / rates.syrk + 2.0 * k * n * t / rates.gemm +
+           gramSolveSeconds(koopman::Index(n), koopman::Index(t));
 }
 
 } // namespace kwbench

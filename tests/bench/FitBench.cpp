@@ -1,7 +1,8 @@
 // Whole fits through runFit on the paper-shaped sessions. The iteration time is the fit
-// alone (FitOutcome::fitSeconds: lifting, streaming the Gram, the solve), reported beside
-// the bound K·N²/rate + solve, with the rate the measured GEMM rate and the solve the
-// measured eigen solve of an N x N Gram.
+// alone (FitOutcome::fitSeconds: lifting, streaming the Gram, the solve, for the validation
+// fit and the refit), reported beside the bound K·N²/rate + solve with the machine's
+// calibrated DSYRK rate and the measured eigen solve of an N x N Gram, and beside the same
+// bound with the cross product RᵀT (2·K·N·t at the DGEMM rate) added.
 #include "BenchSupport.h"
 
 #include "koopman/evaluation/FitRunner.h"
@@ -33,11 +34,22 @@ void fitBench(benchmark::State& state, const koopman::Session& session, const st
     // Pairs k = d … K−2 of a part are as many as its scored samples k = d+1 … K−1.
     const double k = double(outcome.train.samples);
     const double targets = double(outcome.dims.targetDim);
+    const kwbench::BlasRates& rates = kwbench::blasRates();
+    const double solve = kwbench::gramSolveSeconds(koopman::Index(n), koopman::Index(targets));
+    const double bound = k * n * n / rates.syrk + solve;
+    const double boundWithCross = kwbench::gramFormBoundSeconds(k, n, targets);
     state.counters["K"] = k;
     state.counters["N"] = n;
-    state.counters["bound_s"] = k * n * n / kwbench::gemmRate() +
-                                kwbench::gramSolveSeconds(koopman::Index(n), koopman::Index(targets));
-    state.counters["fit_GFLOP/s"] = k * n * n / outcome.fitSeconds * 1e-9;
+    state.counters["t"] = targets;
+    state.counters["solve_s"] = solve;
+    state.counters["bound_s"] = bound;
+    state.counters["bound+cross_s"] = boundWithCross;
+    state.counters["fit/bound"] = outcome.fitSeconds / bound;
+    state.counters["fit/bound+cross"] = outcome.fitSeconds / boundWithCross;
+    state.counters["fit_GFLOP/s"] =
+        (k * n * n + 2.0 * k * n * targets) / outcome.fitSeconds * 1e-9;
+    state.counters["syrk_GFLOP/s"] = rates.syrk * 1e-9;
+    state.counters["gemm_GFLOP/s"] = rates.gemm * 1e-9;
 }
 
 void BM_Fit2dKlmMonomial(benchmark::State& s) { fitBench(s, kwbench::soft2dSession(), "monomial", "linear"); }
@@ -47,7 +59,7 @@ void BM_Fit3dKbmMonomial(benchmark::State& s) { fitBench(s, kwbench::soft3dSessi
 void BM_Fit3dKnmMonomial(benchmark::State& s) { fitBench(s, kwbench::soft3dSession(), "monomial", "nonlinear"); }
 
 BENCHMARK(BM_Fit2dKlmMonomial)->Arg(5)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_Fit2dKnmFourier)->Arg(2)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Fit2dKnmFourier)->DenseRange(2, 3)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Fit3dKlmMonomial)->DenseRange(3, 4)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Fit3dKbmMonomial)->Arg(3)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Fit3dKnmMonomial)->Arg(4)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);

@@ -1,10 +1,12 @@
-// The machine's dense rate (Eigen's 2000 x 2000 product) and the least squares of a KLM fit
-// on the materialized regressor: the streamed Gram route (RᵀR, RᵀT, truncated eigen solve)
-// against a dense complete-orthogonal-decomposition solve of R itself.
+// The machine's dense rates (the BLAS's DSYRK and DGEMM the fits use, Eigen's own product for
+// comparison) and the least squares of a KLM fit on the materialized regressor: the Gram
+// route (RᵀR, RᵀT, truncated eigen solve) against a dense complete-orthogonal-decomposition
+// solve of R itself.
 #include "BenchSupport.h"
 
 #include "koopman/data/Part.h"
 #include "koopman/lifting/LiftedState.h"
+#include "koopman/models/Blas.h"
 #include "koopman/models/MinNormSolver.h"
 #include "koopman/prep/DelayEmbedding.h"
 #include "koopman/prep/Scaling.h"
@@ -31,6 +33,32 @@ void BM_EigenGemm(benchmark::State& state) {
                                                    benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_EigenGemm)->Arg(2000)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The calibration the fit bounds use (BenchSupport's blasRates, every core).
+void BM_BlasCalibration(benchmark::State& state) {
+    for (auto _ : state)
+        benchmark::DoNotOptimize(kwbench::blasRates());
+    state.counters["syrk_GFLOP/s"] = kwbench::blasRates().syrk * 1e-9;
+    state.counters["gemm_GFLOP/s"] = kwbench::blasRates().gemm * 1e-9;
+    state.counters["eigen_gemm_GFLOP/s"] = kwbench::eigenGemmRate() * 1e-9;
+}
+BENCHMARK(BM_BlasCalibration)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The eigen solve of an N x N Gram with N right-hand sides (LAPACK DSYEVR and two DGEMMs).
+void BM_GramSolve(benchmark::State& state) {
+    const koopman::Index n = state.range(0);
+    const koopman::Matrix r = koopman::Matrix::Random(2 * n, n);
+    const koopman::Matrix gram = r.transpose() * r;
+    const koopman::Matrix cross = koopman::Matrix::Random(n, n);
+    for (auto _ : state) {
+        const koopman::Matrix x = koopman::solveGram(gram, cross, 0.0);
+        benchmark::DoNotOptimize(x.data());
+    }
+    state.counters["N"] = double(n);
+    state.counters["9N^3_GFLOP/s"] = benchmark::Counter(
+        9e-9 * double(n) * double(n) * double(n), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_GramSolve)->Arg(1000)->Arg(2405)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 /// The KLM regressor [ψ(ζ_k), u_k] and target ψ(ζ_{k+1}) of the soft3d session (d = 1).
 struct Regression {
@@ -61,19 +89,20 @@ Regression klmRegression(int degree) {
 }
 
 void BM_LeastSquaresGramRoute(benchmark::State& state) {
+    using koopman::blas::Op;
     const Regression reg = klmRegression(int(state.range(0)));
-    const double n = double(reg.r.cols()), k = double(reg.r.rows());
+    const double n = double(reg.r.cols()), k = double(reg.r.rows()), t = double(reg.t.cols());
     for (auto _ : state) {
         koopman::Matrix gram = koopman::Matrix::Zero(reg.r.cols(), reg.r.cols());
-        gram.selfadjointView<Eigen::Lower>().rankUpdate(reg.r.transpose());
-        const koopman::Matrix cross = reg.r.transpose() * reg.t;
+        koopman::blas::syrkLower(Op::Transpose, reg.r, gram, 0.0);
+        koopman::Matrix cross(reg.r.cols(), reg.t.cols());
+        koopman::blas::gemm(Op::Transpose, reg.r, Op::None, reg.t, cross);
         const koopman::Matrix w = koopman::solveGram(gram, cross, 0.0);
         benchmark::DoNotOptimize(w.data());
     }
     state.counters["K"] = k;
     state.counters["N"] = n;
-    state.counters["bound_s"] = k * n * n / kwbench::gemmRate() +
-                                kwbench::gramSolveSeconds(reg.r.cols(), reg.t.cols());
+    state.counters["bound+cross_s"] = kwbench::gramFormBoundSeconds(k, n, t);
 }
 BENCHMARK(BM_LeastSquaresGramRoute)->DenseRange(3, 4)->Unit(benchmark::kMillisecond)->Iterations(1);
 

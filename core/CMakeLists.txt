@@ -42,7 +42,7 @@ kw_core_library(koopman_lifting lifting PUBLIC_DEPS koopman_data)
 # OpenBLAS, which picks the CPU's kernels at run time, and LAPACKE (models/Blas.cpp).
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
-kw_core_library(koopman_models models plugin PUBLIC_DEPS koopman_lifting
+kw_core_library(koopman_models models schema PUBLIC_DEPS koopman_lifting
     PRIVATE_DEPS PkgConfig::OPENBLAS PkgConfig::LAPACKE)
 kw_core_library(koopman_evaluation evaluation PUBLIC_DEPS koopman_models Qt6::Core)
 kw_core_library(koopman_rigs rigs PUBLIC_DEPS koopman_data)

@@ -53,12 +53,30 @@ void parseOrThrow(QCommandLineParser& parser, const QStringList& arguments, int 
 }
 
 std::unique_ptr<kw::PluginRegistry> makeRegistry(const QCommandLineParser& parser) {
-    QStringList dirs;
-    for (const QString& d : parser.values(QStringLiteral("plugin-dir")))
-        dirs << QDir(d).absolutePath();
-    auto registry = std::make_unique<kw::PluginRegistry>(dirs);
+    return makeRegistry(parser.values(QStringLiteral("plugin-dir")));
+}
+
+std::unique_ptr<kw::PluginRegistry> makeRegistry(const QStringList& dirs) {
+    QStringList absolute;
+    for (const QString& d : dirs)
+        absolute << QDir(d).absolutePath();
+    auto registry = std::make_unique<kw::PluginRegistry>(absolute);
     registry->load();
     return registry;
+}
+
+QStringList pluginDirsOf(const QStringList& arguments) {
+    QStringList dirs;
+    for (int i = 0; i < arguments.size(); ++i) {
+        QString a = arguments[i];
+        if (a.startsWith(QLatin1String("--")))
+            a.remove(0, 1); // single-dash long options are accepted too (parseOrThrow)
+        if (a == QLatin1String("-plugin-dir") && i + 1 < arguments.size())
+            dirs << arguments[++i];
+        else if (a.startsWith(QLatin1String("-plugin-dir=")))
+            dirs << a.mid(int(sizeof("-plugin-dir=")) - 1);
+    }
+    return dirs;
 }
 
 koopman::Session loadSessionArgument(const QString& path, const QCommandLineParser& parser) {
@@ -136,22 +154,22 @@ double bytesOption(const QCommandLineParser& parser, const QString& name, double
 }
 
 std::pair<int, int> rangeOption(const QCommandLineParser& parser, const QString& name,
-                                std::pair<int, int> fallback, int min, int max) {
+                                std::pair<int, int> fallback) {
     if (!parser.isSet(name))
         return fallback;
     const QString text = parser.value(name).trimmed();
     static const QRegularExpression re(QStringLiteral("^([0-9]+)(?:-([0-9]+))?$"));
     const auto m = re.match(text);
     auto fail = [&]() {
-        return CliError("--" + name.toStdString() + ": expected N or N1-N2 with " +
-                        std::to_string(min) + " <= N1 <= N2 <= " + std::to_string(max) +
-                        ", got '" + text.toStdString() + "'");
+        return CliError("--" + name.toStdString() + ": expected N or N1-N2 with N1 <= N2, got '" +
+                        text.toStdString() + "'");
     };
     if (!m.hasMatch())
         throw fail();
-    const int lo = m.captured(1).toInt();
-    const int hi = m.captured(2).isEmpty() ? lo : m.captured(2).toInt();
-    if (lo < min || hi > max || lo > hi)
+    bool okLo = false, okHi = true;
+    const int lo = m.captured(1).toInt(&okLo);
+    const int hi = m.captured(2).isEmpty() ? lo : m.captured(2).toInt(&okHi);
+    if (!okLo || !okHi || lo > hi)
         throw fail();
     return {lo, hi};
 }

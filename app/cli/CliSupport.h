@@ -35,6 +35,11 @@ void parseOrThrow(QCommandLineParser& parser, const QStringList& arguments,
 
 /// A loaded registry honouring --plugin-dir.
 [[nodiscard]] std::unique_ptr<kw::PluginRegistry> makeRegistry(const QCommandLineParser& parser);
+/// A loaded registry searching `dirs` first.
+[[nodiscard]] std::unique_ptr<kw::PluginRegistry> makeRegistry(const QStringList& dirs);
+/// The values of every `--plugin-dir DIR` / `--plugin-dir=DIR` in raw arguments: what a
+/// command whose options come from the plugins needs before it can build its parser.
+[[nodiscard]] QStringList pluginDirsOf(const QStringList& arguments);
 
 /// Loads SESSION (folder, session.json, .csv with --inputs/--outputs, .mat); an InputError
 /// becomes a CliError with the same one-line message. Warnings go to stderr.
@@ -49,10 +54,10 @@ void parseOrThrow(QCommandLineParser& parser, const QStringList& arguments,
 /// Bytes with optional K/M/G/T suffix (powers of 1024).
 [[nodiscard]] double bytesOption(const QCommandLineParser& parser, const QString& name,
                                  double fallback);
-/// "2-5" or "3" → [lo, hi]; bad → CliError naming the option.
-[[nodiscard]] std::pair<int, int> rangeOption(const QCommandLineParser& parser,
-                                              const QString& name, std::pair<int, int> fallback,
-                                              int min, int max);
+/// "2-5" or "3" → [lo, hi] with lo <= hi; bad → CliError naming the option. The bounds of
+/// the values are the caller's (the plugins' schemas).
+[[nodiscard]] std::pair<int, int> rangeOption(const QCommandLineParser& parser, const QString& name,
+                                              std::pair<int, int> fallback);
 /// "a,b,c" → list (empty entries rejected).
 [[nodiscard]] QStringList listOption(const QCommandLineParser& parser, const QString& name);
 

@@ -1,6 +1,7 @@
 // koopman-cli fit: one model fitted and scored on the training and test parts (CONTRACT.md).
 #include "cli/CliSupport.h"
 #include "cli/Commands.h"
+#include "cli/ParameterOptions.h"
 #include "cli/ScoreTable.h"
 
 #include "koopman/BuildInfo.h"
@@ -10,36 +11,28 @@
 
 #include <QCommandLineParser>
 
-#include <cmath>
 #include <cstdio>
-#include <limits>
 
 namespace kwcli {
 
 namespace {
 
-void addFitOptions(QCommandLineParser& parser) {
+void addFitOptions(QCommandLineParser& parser, const ParameterOptions& parameters) {
     parser.setApplicationDescription(QStringLiteral(
         "Fits one model on the training parts of SESSION and scores its free run on the training "
-        "and test parts (NRMSE, METHOD.md §7)."));
+        "and test parts (NRMSE, METHOD.md §7). The model and basis parameters are those of the "
+        "loaded plugins' metadata (docs/parameters.md)."));
     parser.addPositionalArgument(QStringLiteral("fit"), QStringLiteral("The command."));
     parser.addPositionalArgument(QStringLiteral("SESSION"),
                                  QStringLiteral("Session folder, session.json, .csv or .mat."));
     const auto value = [&](const char* name, const char* help, const char* valueName) {
-        parser.addOption({QString::fromLatin1(name), QString::fromLatin1(help),
-                          QString::fromLatin1(valueName)});
+        parser.addOption(
+            {QString::fromLatin1(name), QString::fromUtf8(help), QString::fromLatin1(valueName)});
     };
     value("model", "Model plugin id: linear, bilinear, nonlinear, ssm, …", "M");
     value("basis", "Basis plugin id: monomial, hermite, gaussian, fourier, sparse-fourier, … "
                    "(required except for ssm).", "B");
-    value("degree", "Degree ρ of the basis (required except for ssm).", "P");
-    value("delays", "Number of delays d (default 1).", "D");
-    value("ridge", "Ridge weight λ >= 0 (default 0: minimum-norm least squares).", "L");
-    value("seed", "Seed of the Gaussian centers (default 0).", "S");
-    value("sigma", "Width σ > 0 of the Gaussian functions (default 1).", "S");
-    value("order", "State dimension n_x of the ssm (default: by the singular-value gap).", "NX");
-    value("rollout", "Free run of linear and bilinear models: lifted (default) or relifted.",
-          "lifted|relifted");
+    parameters.addTo(parser);
     value("horizon", "Also score h-step-ahead predictions for this h >= 1.", "H");
     value("max-memory", "Refuse a fit needing more than this (bytes, or with K/M/G/T; "
                         "default 70% of the available memory).", "BYTES");
@@ -58,61 +51,29 @@ std::string requiredValue(const QCommandLineParser& parser, const QString& name,
     return parser.value(name).trimmed().toStdString();
 }
 
-/// A finite number > 0 (or >= 0 when `zeroAllowed`); a bad value → CliError naming the option.
-double nonNegativeOption(const QCommandLineParser& parser, const QString& name, double fallback,
-                         bool zeroAllowed) {
-    if (!parser.isSet(name))
-        return fallback;
-    bool ok = false;
-    const QString text = parser.value(name);
-    const double v = text.toDouble(&ok);
-    if (!ok || !std::isfinite(v) || v < 0.0 || (v == 0.0 && !zeroAllowed))
-        throw CliError("--" + name.toStdString() + ": expected a number " +
-                       (zeroAllowed ? ">= 0" : "> 0") + ", got '" + text.toStdString() + "'");
-    return v;
-}
-
 koopman::FitRequest requestFrom(const QCommandLineParser& parser,
-                                const koopman::PluginLookup& lookup,
+                                const ParameterOptions& parameters,
                                 const kw::PluginRegistry& registry) {
     koopman::FitRequest r;
     r.config.model = requiredValue(parser, QStringLiteral("model"), "");
-    const koopman::ModelPlugin* model = lookup.model(r.config.model);
+    const kw::PluginEntry* model = registry.entry("model", r.config.model);
     if (!model)
         throw CliError("--model: unknown model '" + r.config.model + "' (known: " +
                        registry.knownIds("model") + ")");
-    const int maxInt = std::numeric_limits<int>::max();
-    if (!model->needsBasis()) {
-        for (const char* ignored : {"basis", "degree", "seed", "sigma"})
-            if (parser.isSet(QString::fromLatin1(ignored)))
-                printError(QStringLiteral("warning: --%1 is ignored by model '%2' (no basis)")
-                               .arg(QString::fromLatin1(ignored),
-                                    QString::fromStdString(r.config.model)));
+    const kw::PluginEntry* basis = nullptr;
+    if (!model->model->needsBasis()) {
+        if (parser.isSet(QStringLiteral("basis")))
+            printError(QStringLiteral("warning: --basis is ignored by model '%1' (no basis)")
+                           .arg(QString::fromStdString(r.config.model)));
     } else {
-        const std::string why = " for model '" + r.config.model + "'";
-        r.config.basis = requiredValue(parser, QStringLiteral("basis"), why);
-        if (!lookup.basis(r.config.basis))
-            throw CliError("--basis: unknown basis '" + r.config.basis + "' (known: " +
-                           registry.knownIds("basis") + ")");
-        (void)requiredValue(parser, QStringLiteral("degree"), why);
-        r.config.basisParams["degree"] = intOption(parser, QStringLiteral("degree"), 1, 1, 1000);
-        if (parser.isSet(QStringLiteral("seed")))
-            r.config.basisParams["seed"] = intOption(parser, QStringLiteral("seed"), 0, 0, maxInt);
-        if (parser.isSet(QStringLiteral("sigma")))
-            r.config.basisParams["sigma"] =
-                nonNegativeOption(parser, QStringLiteral("sigma"), 1.0, false);
+        r.config.basis =
+            requiredValue(parser, QStringLiteral("basis"), " for model '" + r.config.model + "'");
+        basis = registry.entry("basis", r.config.basis);
+        if (!basis)
+            throw CliError("--basis: unknown basis '" + r.config.basis +
+                           "' (known: " + registry.knownIds("basis") + ")");
     }
-    r.config.delays = intOption(parser, QStringLiteral("delays"), 1, 0, 1000);
-    r.config.ridge = nonNegativeOption(parser, QStringLiteral("ridge"), 0.0, true);
-    r.config.order = intOption(parser, QStringLiteral("order"), 0, 1, 10000);
-    if (parser.isSet(QStringLiteral("rollout"))) {
-        try {
-            r.config.rollout =
-                koopman::rolloutFromString(parser.value(QStringLiteral("rollout")).toStdString());
-        } catch (const koopman::InputError& e) {
-            throw CliError(e.what());
-        }
-    }
+    parameters.applyToFit(parser, *model, basis, r.config);
     r.horizon = intOption(parser, QStringLiteral("horizon"), 0, 1, 1000000);
     r.maxMemoryBytes = bytesOption(parser, QStringLiteral("max-memory"), 0.0);
     r.maxSeconds = doubleOption(parser, QStringLiteral("max-seconds"),
@@ -146,12 +107,15 @@ void printHuman(const koopman::FitOutcome& o) {
 } // namespace
 
 int runFitCommand(const QStringList& arguments) {
+    // The options depend on the plugins, so the registry is loaded before parsing (with the
+    // --plugin-dir folders found by a first, lenient pass).
+    const auto registry = makeRegistry(pluginDirsOf(arguments));
+    const ParameterOptions parameters(*registry);
     QCommandLineParser parser;
-    addFitOptions(parser);
+    addFitOptions(parser, parameters);
     parseOrThrow(parser, arguments, 1, 1);
-    const auto registry = makeRegistry(parser);
     const koopman::PluginLookup lookup = registry->lookup();
-    const koopman::FitRequest request = requestFrom(parser, lookup, *registry);
+    const koopman::FitRequest request = requestFrom(parser, parameters, *registry);
     const QString sessionPath = parser.positionalArguments().at(1);
     const koopman::Session session = loadSessionArgument(sessionPath, parser);
 

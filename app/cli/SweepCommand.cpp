@@ -1,6 +1,7 @@
 // koopman-cli sweep: Algorithm 1 over every combination (CONTRACT.md), with an optional report.
 #include "cli/CliSupport.h"
 #include "cli/Commands.h"
+#include "cli/ParameterOptions.h"
 #include "report/ReportWriter.h"
 #include "report/SweepTables.h"
 
@@ -18,7 +19,7 @@ namespace kwcli {
 
 namespace {
 
-void addSweepOptions(QCommandLineParser& p) {
+void addSweepOptions(QCommandLineParser& p, const ParameterOptions& parameters) {
     p.setApplicationDescription(QStringLiteral(
         "Fits every basis x model x degree (x delay count) of SESSION, marks the best degree\n"
         "of each (basis, model, delays) by the free-run NRMSE on a validation hold-out, and\n"
@@ -35,8 +36,9 @@ void addSweepOptions(QCommandLineParser& p) {
     };
     opt("bases", "Basis plugin ids, comma-separated (monomial,hermite,...).", "B,...");
     opt("models", "Model plugin ids, comma-separated (linear,bilinear,nonlinear[,ssm]).", "M,...");
-    opt("degrees", "Degrees to sweep: P or P1-P2.", "P1-P2");
-    opt("delays", "Delay counts: D or D1-D2 (default 1).", "D1-D2");
+    opt("degrees", "Degrees rho to sweep: P or P1-P2, within every swept basis's bounds.", "P1-P2");
+    opt("delays", "Delay counts d: D or D1-D2 (default 1), within every swept model's bounds.",
+        "D1-D2");
     opt("baseline", "Add one baseline model per delay count (ssm).", "MODEL");
     opt("validation", "Held-out fraction F of every training part, 0 < F < 1 (default 0.2).",
         "F");
@@ -47,11 +49,8 @@ void addSweepOptions(QCommandLineParser& p) {
     opt("max-seconds", "Refuse a cell whose estimated work takes longer than this at the "
                        "nominal 2 GFLOP/s (default 600; 0: no limit).", "S");
     opt("horizon", "Also score the h-step-ahead NRMSE.", "H");
-    opt("ridge", "Ridge weight lambda >= 0 (default 0).", "L");
-    opt("seed", "Seed of the random basis parameters (default 0).", "S");
-    opt("sigma", "Width of the Gaussian basis (default 1).", "S");
-    opt("order", "SSM order n_x (default: by the singular-value gap).", "NX");
-    opt("rollout", "KLM/KBM free run: lifted (default) or relifted.", "MODE");
+    // Every other model and basis parameter, shared by all cells, from the plugins' schemas.
+    parameters.addTo(p);
     opt("quiet", "No progress lines on stderr.");
     addJsonOption(p);
     addPluginDirOption(p);
@@ -78,7 +77,8 @@ std::vector<std::string> toStd(const QStringList& list) {
     return out;
 }
 
-koopman::SweepRequest requestFrom(const QCommandLineParser& p, const kw::PluginRegistry& reg) {
+koopman::SweepRequest requestFrom(const QCommandLineParser& p, const ParameterOptions& parameters,
+                                  const kw::PluginRegistry& reg) {
     for (const char* required : {"models", "degrees"})
         if (!p.isSet(QString::fromLatin1(required)))
             throw CliError(std::string("--") + required + " is required (see --help)");
@@ -95,8 +95,8 @@ koopman::SweepRequest requestFrom(const QCommandLineParser& p, const kw::PluginR
                                   ? listOption(p, QStringLiteral("bases")) : QStringList();
     checkIds(bases, reg, "basis", "bases");
     r.bases = toStd(bases);
-    std::tie(r.degreeFrom, r.degreeTo) = rangeOption(p, QStringLiteral("degrees"), {1, 1}, 1, 64);
-    std::tie(r.delaysFrom, r.delaysTo) = rangeOption(p, QStringLiteral("delays"), {1, 1}, 0, 64);
+    std::tie(r.degreeFrom, r.degreeTo) = rangeOption(p, QStringLiteral("degrees"), {1, 1});
+    std::tie(r.delaysFrom, r.delaysTo) = rangeOption(p, QStringLiteral("delays"), {1, 1});
     if (p.isSet(QStringLiteral("baseline"))) {
         const QString id = p.value(QStringLiteral("baseline"));
         checkIds({id}, reg, "model", "baseline");
@@ -115,20 +115,23 @@ koopman::SweepRequest requestFrom(const QCommandLineParser& p, const kw::PluginR
     r.maxSeconds = doubleOption(p, QStringLiteral("max-seconds"),
                                 koopman::SweepRequest{}.maxSeconds, 0.0, 1e12);
     r.horizon = intOption(p, QStringLiteral("horizon"), 0, 1, 100000);
-    r.common.ridge = doubleOption(p, QStringLiteral("ridge"), 0.0, 0.0, 1e300);
-    r.common.order = intOption(p, QStringLiteral("order"), 0, 1, 1000);
-    if (p.isSet(QStringLiteral("seed")))
-        r.common.basisParams["seed"] = intOption(p, QStringLiteral("seed"), 0, 0, 2147483647);
-    if (p.isSet(QStringLiteral("sigma")))
-        r.common.basisParams["sigma"] = doubleOption(p, QStringLiteral("sigma"), 1.0, 1e-300, 1e300);
-    if (p.isSet(QStringLiteral("rollout"))) {
-        try {
-            r.common.rollout = koopman::rolloutFromString(p.value(QStringLiteral("rollout")).toStdString());
-        } catch (const koopman::InputError&) {
-            throw CliError("--rollout: expected lifted or relifted, got '" +
-                           p.value(QStringLiteral("rollout")).toStdString() + "'");
-        }
-    }
+
+    // The plugins the cells use, for the bounds of the ranges and the shared parameters.
+    std::vector<const kw::PluginEntry*> modelEntries, basisEntries;
+    for (const std::string& id : r.models)
+        modelEntries.push_back(reg.entry("model", id));
+    if (r.ssmBaseline)
+        modelEntries.push_back(reg.entry("model", r.baselineModel));
+    if (needsBasis)
+        for (const std::string& id : r.bases)
+            basisEntries.push_back(reg.entry("basis", id));
+    for (const kw::PluginEntry* basis : basisEntries)
+        for (const int degree : {r.degreeFrom, r.degreeTo})
+            checkAgainstSchema(*basis, "degree", degree, "degrees");
+    for (const kw::PluginEntry* model : modelEntries)
+        for (const int delays : {r.delaysFrom, r.delaysTo})
+            checkAgainstSchema(*model, "delays", delays, "delays");
+    parameters.applyToSweep(p, modelEntries, basisEntries, r.common);
     return r;
 }
 
@@ -162,14 +165,16 @@ void printTable(const koopman::SweepResult& result) {
 } // namespace
 
 int runSweepCommand(const QStringList& arguments) {
+    // The options depend on the plugins (see runFitCommand).
+    const auto registry = makeRegistry(pluginDirsOf(arguments));
+    const ParameterOptions parameters(*registry, {"degree", "delays"});
     QCommandLineParser parser;
-    addSweepOptions(parser);
+    addSweepOptions(parser, parameters);
     parseOrThrow(parser, arguments, 1, 1);
     const bool json = parser.isSet(QStringLiteral("json"));
     const bool quiet = parser.isSet(QStringLiteral("quiet"));
 
-    const auto registry = makeRegistry(parser);
-    const koopman::SweepRequest request = requestFrom(parser, *registry);
+    const koopman::SweepRequest request = requestFrom(parser, parameters, *registry);
     const koopman::Session session =
         loadSessionArgument(parser.positionalArguments().at(1), parser);
 

@@ -175,6 +175,10 @@ koopman::PluginLookup PluginRegistry::lookup() const {
                 for (const PluginEntry* e : entries(kind))
                     ids.push_back(e->metadata.id);
                 return ids;
+            },
+            [this](const std::string& kind, const std::string& id) {
+                const PluginEntry* e = entry(kind, id);
+                return e ? &e->metadata : nullptr;
             }};
 }
 

@@ -4,7 +4,7 @@
 #include "koopman/evaluation/FitRunner.h"
 #include "koopman/plugin/BasisPlugin.h"
 #include "koopman/plugin/ModelPlugin.h"
-#include "koopman/plugin/PluginMetadata.h"
+#include "koopman/schema/PluginMetadata.h"
 
 #include <QString>
 #include <QStringList>

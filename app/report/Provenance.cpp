@@ -47,9 +47,8 @@ Provenance makeProvenance(const koopman::Session& session, const koopman::SweepR
     p.version = KW_VERSION;
     p.commit = KW_GIT_COMMIT;
     p.commandLine = commandLine;
-    const auto& params = request.common.basisParams;
     // METHOD.md §4: the seed defaults to 0; only the Gaussian centers draw from it.
-    p.seeds = {{"basis", params.is_object() ? params.value("seed", 0) : 0}};
+    p.seeds = {{"basis", request.common.seed}};
     for (const auto& f : sessionFiles(session))
         p.files.push_back({f, sha256OfFile(f)});
     p.date = QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString();

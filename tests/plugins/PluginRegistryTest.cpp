@@ -35,7 +35,7 @@ private slots:
         QVERIFY(entry);
         QCOMPARE(entry->metadata.name, std::string("Test constant basis"));
         QCOMPARE(entry->metadata.parameters.size(), std::size_t(2));
-        QCOMPARE(entry->metadata.parameters[0].name, std::string("degree"));
+        QCOMPARE(entry->metadata.parameters[0].id, std::string("degree"));
         QCOMPARE(*entry->metadata.parameters[0].max, 5.0);
     }
 

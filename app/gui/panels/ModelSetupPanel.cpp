@@ -2,6 +2,7 @@
 
 #include "gui/panels/ParameterWidgets.h"
 #include "koopman/evaluation/MemoryBudget.h"
+#include "koopman/schema/FitParameters.h"
 #include "registry/PluginRegistry.h"
 
 #include <QCheckBox>
@@ -177,13 +178,13 @@ void ModelSetupPanel::rebuildParameters() {
     for (const PluginEntry* owner : owners) {
         if (!owner)
             continue;
-        for (const koopman::PluginParameter& p : owner->metadata.parameters) {
-            if (isCommonParameter(p.name) || extra_.count(p.name))
+        for (const koopman::ParameterSpec& p : owner->metadata.parameters) {
+            if (isCommonParameter(p.id) || extra_.count(p.id))
                 continue;
             QWidget* w = makeParameterWidget(p, this);
             connectParameterWidget(w, this, [this] { updateEstimate(); });
-            extra_[p.name] = w;
-            extraForm_->addRow(QString::fromStdString(p.name), w);
+            extra_[p.id] = w;
+            extraForm_->addRow(QString::fromStdString(p.id), w);
         }
     }
     updateEstimate();
@@ -202,14 +203,18 @@ koopman::FitRequest ModelSetupPanel::fitRequest() const {
     c.model = model_->currentData().toString().toStdString();
     const PluginEntry* model = registry_.entry("model", c.model);
     const nlohmann::json extra = pluginParameters();
-    if (model && model->model->needsBasis()) {
+    const bool needsBasis = model && model->model->needsBasis();
+    if (needsBasis) {
         c.basis = basis_->currentData().toString().toStdString();
-        c.basisParams = extra;
-        c.basisParams.erase("order");
         c.basisParams["degree"] = degree_->value();
     }
-    if (extra.contains("order") && extra["order"].is_number())
-        c.order = extra["order"].get<int>();
+    // Each widget's value goes where the schema of the plugin that declares it says.
+    for (auto it = extra.begin(); it != extra.end(); ++it) {
+        if (model && model->metadata.parameters.find(it.key()))
+            koopman::setParameter(c, koopman::ParameterOwner::Model, it.key(), it.value());
+        else if (needsBasis)
+            koopman::setParameter(c, koopman::ParameterOwner::Basis, it.key(), it.value());
+    }
     c.delays = delays_->value();
     c.ridge = ridge_->value();
     c.rollout = koopman::rolloutFromString(rollout_->currentText().toStdString());

@@ -10,26 +10,26 @@
 
 namespace kw {
 
-QWidget* makeParameterWidget(const koopman::PluginParameter& p, QWidget* parent) {
-    const QString tip = QString::fromStdString(p.description);
+QWidget* makeParameterWidget(const koopman::ParameterSpec& p, QWidget* parent) {
+    const QString tip = QString::fromStdString(p.help);
     QWidget* w = nullptr;
-    if (p.type == "int") {
+    if (p.type == koopman::ParameterType::Int) {
         auto* s = new QSpinBox(parent);
         s->setRange(p.min ? int(*p.min) : std::numeric_limits<int>::min(),
                     p.max ? int(*p.max) : std::numeric_limits<int>::max());
         s->setValue(p.defaultValue.is_number() ? p.defaultValue.get<int>() : 0);
         w = s;
-    } else if (p.type == "double") {
+    } else if (p.type == koopman::ParameterType::Double) {
         auto* s = new QDoubleSpinBox(parent);
         s->setDecimals(6);
         s->setRange(p.min ? *p.min : -1e12, p.max ? *p.max : 1e12);
         s->setValue(p.defaultValue.is_number() ? p.defaultValue.get<double>() : 0.0);
         w = s;
-    } else if (p.type == "bool") {
+    } else if (p.type == koopman::ParameterType::Bool) {
         auto* c = new QCheckBox(parent);
         c->setChecked(p.defaultValue.is_boolean() && p.defaultValue.get<bool>());
         w = c;
-    } else if (p.type == "enum") {
+    } else if (p.type == koopman::ParameterType::Enum) {
         auto* c = new QComboBox(parent);
         for (const std::string& choice : p.choices)
             c->addItem(QString::fromStdString(choice));
@@ -43,8 +43,8 @@ QWidget* makeParameterWidget(const koopman::PluginParameter& p, QWidget* parent)
         w = e;
     }
     w->setToolTip(tip);
-    w->setObjectName(QStringLiteral("param_") + QString::fromStdString(p.name));
-    w->setProperty("kwParameter", QString::fromStdString(p.name));
+    w->setObjectName(QStringLiteral("param_") + QString::fromStdString(p.id));
+    w->setProperty("kwParameter", QString::fromStdString(p.id));
     return w;
 }
 

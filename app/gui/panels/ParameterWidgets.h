@@ -2,7 +2,7 @@
 /// @file ParameterWidgets.h
 /// @brief Widgets for a plugin's parameter schema (PluginMetadata): int → QSpinBox,
 /// double → QDoubleSpinBox, bool → QCheckBox, enum → QComboBox, string → QLineEdit.
-#include "koopman/plugin/PluginMetadata.h"
+#include "koopman/schema/PluginMetadata.h"
 
 #include <functional>
 
@@ -11,7 +11,7 @@ class QObject;
 
 namespace kw {
 
-[[nodiscard]] QWidget* makeParameterWidget(const koopman::PluginParameter& parameter,
+[[nodiscard]] QWidget* makeParameterWidget(const koopman::ParameterSpec& parameter,
                                            QWidget* parent);
 /// Calls `changed` whenever the widget's value changes.
 void connectParameterWidget(QWidget* widget, QObject* context, std::function<void()> changed);

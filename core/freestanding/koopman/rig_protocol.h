@@ -79,7 +79,7 @@ enum FrameStatus {
 /// payload's length (the payload is line[0, result)) when the CRC matches, else a FrameStatus.
 inline int checkFrame(const char* line, size_t length) {
     if (length > 0 && line[length - 1] == '\r')
-        --length;
+        length--;
     if (length == 0)
         return kFrameEmpty;
     if (length > kMaxLine)

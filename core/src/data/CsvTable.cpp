@@ -129,7 +129,7 @@ CsvTable readCsvTable(const std::filesystem::path& file, const CsvReadOptions& o
             table.warnings.push_back(rowPlace(options, line) +
                                      ": ignored the torn last line of an incomplete recording (" +
                                      why + ")");
-            --rows;
+            rows--;
             break;
         }
         // "row 4 (sample 2), column 'u': …" for a bad cell, "row 4 (sample 2): 2 fields…".

@@ -58,4 +58,17 @@ std::vector<Part> partsOf(const Session& session, PartRole role) {
     return parts;
 }
 
+std::vector<Index> partLengths(const Session& session, PartRole role) {
+    std::vector<Index> lengths;
+    for (const Run& run : session.runs) {
+        const std::vector<Index> cuts = cutsOf(run);
+        for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+            const Index count = cuts[i + 1] - cuts[i];
+            if (count > 0 && roleOfRows(run, cuts[i]) == role)
+                lengths.push_back(count);
+        }
+    }
+    return lengths;
+}
+
 } // namespace koopman

@@ -1,6 +1,9 @@
 #include "koopman/evaluation/FitRunner.h"
 
+#include "PreparedFit.h"
+
 #include "koopman/Error.h"
+#include "koopman/evaluation/FitGuard.h"
 #include "koopman/evaluation/MemoryBudget.h"
 #include "koopman/lifting/Dimensions.h"
 
@@ -14,45 +17,23 @@ namespace koopman {
 
 namespace {
 
-std::string knownIds(const PluginLookup& plugins, const std::string& kind) {
-    if (!plugins.ids)
-        return {};
-    std::string list;
-    for (const std::string& id : plugins.ids(kind))
-        list += (list.empty() ? "" : ", ") + id;
-    return list.empty() ? " (none loaded)" : " (known: " + list + ")";
-}
-
-const ModelPlugin& findModel(const PluginLookup& plugins, const std::string& id) {
-    const ModelPlugin* plugin = plugins.model ? plugins.model(id) : nullptr;
-    if (!plugin)
-        throw InputError("unknown model '" + id + "'" + knownIds(plugins, "model"));
-    return *plugin;
-}
-
-const BasisPlugin& findBasis(const PluginLookup& plugins, const std::string& id) {
-    const BasisPlugin* plugin = plugins.basis ? plugins.basis(id) : nullptr;
-    if (!plugin)
-        throw InputError("unknown basis '" + id + "'" + knownIds(plugins, "basis"));
-    return *plugin;
-}
-
+/// What a request must hold whatever the plugins: the plugins' schemas bound it further.
 void checkRequest(const FitRequest& request) {
     const ModelConfig& c = request.config;
     if (c.delays < 0)
-        throw InputError("--delays: expected an integer >= 0, got " + std::to_string(c.delays));
+        throw InputError("delays (d): expected an integer >= 0, got " + std::to_string(c.delays));
     if (!(c.ridge >= 0.0) || !std::isfinite(c.ridge))
-        throw InputError("--ridge: expected a number >= 0, got " + std::to_string(c.ridge));
-    if (c.order < 0)
-        throw InputError("--order: expected an integer >= 1, got " + std::to_string(c.order));
+        throw InputError("ridge (λ): expected a number >= 0, got " + std::to_string(c.ridge));
     if (request.horizon < 0)
-        throw InputError("--horizon: expected an integer >= 0, got " +
+        throw InputError("horizon: expected an integer >= 0, got " +
                          std::to_string(request.horizon));
     if (!(request.validationFraction >= 0.0 && request.validationFraction < 1.0))
-        throw InputError("--validation: expected a fraction in [0, 1), got " +
+        throw InputError("validation fraction: expected a number in [0, 1), got " +
                          std::to_string(request.validationFraction));
     if (request.maxMemoryBytes < 0.0)
-        throw InputError("--max-memory: expected a positive size");
+        throw InputError("memory limit: expected a positive number of bytes");
+    if (!(request.maxSeconds >= 0.0))
+        throw InputError("time limit: expected a number of seconds >= 0");
 }
 
 std::vector<Part> scaled(const Scaling& scaling, const std::vector<Part>& parts) {
@@ -61,21 +42,6 @@ std::vector<Part> scaled(const Scaling& scaling, const std::vector<Part>& parts)
     for (const Part& p : parts)
         out.push_back(scaling.scalePart(p));
     return out;
-}
-
-std::uint64_t snapshotPairCount(const std::vector<Part>& parts, int delays) {
-    std::uint64_t pairs = 0;
-    for (const Part& p : parts)
-        if (p.samples() > delays + 1)
-            pairs += static_cast<std::uint64_t>(p.samples() - delays - 1);
-    return pairs;
-}
-
-std::uint64_t sampleCount(const std::vector<Part>& parts) {
-    std::uint64_t samples = 0;
-    for (const Part& p : parts)
-        samples += static_cast<std::uint64_t>(p.samples());
-    return samples;
 }
 
 Part slice(const Part& part, Index first, Index count) {
@@ -112,21 +78,6 @@ ValidationSplit splitForValidation(const std::vector<Part>& train, double fracti
         split.holdout.push_back(slice(part, k - held, held));
     }
     return split;
-}
-
-std::string dimension(std::uint64_t v) {
-    return v == dims::saturated ? std::string("more than 1.8e19") : std::to_string(v);
-}
-
-/// The sizes behind a refusal, in the words of `fit --json`.
-std::string dimensionsText(const ModelDimensions& d) {
-    std::string text;
-    if (d.basisDim)
-        text += "basis_dim " + dimension(*d.basisDim) + ", ";
-    if (d.liftedDim)
-        text += "lifted_dim " + dimension(*d.liftedDim) + ", ";
-    text += "regressor_dim " + dimension(d.regressorDim);
-    return text;
 }
 
 void prefixWarnings(std::vector<std::string>& into, const std::string& prefix,
@@ -173,19 +124,11 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
                   MemoryBudget* budget, CancelFlag cancel) {
     checkRequest(request);
     FitOutcome out;
-    out.config = request.config;
-    out.config.inputs = session.inputCount();
-    out.config.outputs = session.outputCount();
-
-    const ModelPlugin& modelPlugin = findModel(plugins, out.config.model);
-    const BasisPlugin* basisPlugin = nullptr;
-    if (modelPlugin.needsBasis()) {
-        if (out.config.basis.empty())
-            throw InputError("--basis is required for model '" + out.config.model + "'");
-        basisPlugin = &findBasis(plugins, out.config.basis);
-    } else {
-        out.config.basis.clear(); // an LTI model has no lifting: record none
-    }
+    const detail::PreparedFit prepared =
+        detail::prepareFit(request.config, session.inputCount(), session.outputCount(), plugins);
+    out.config = prepared.config;
+    const ModelPlugin& modelPlugin = *prepared.model;
+    const BasisPlugin* basisPlugin = prepared.basis;
 
     const std::vector<Part> trainParts = partsOf(session, PartRole::Train);
     const std::vector<Part> testParts = partsOf(session, PartRole::Test);
@@ -195,52 +138,25 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
     if (testParts.empty())
         out.warnings.push_back("the session has no test samples: only the training fit is scored");
 
-    out.dims = modelPlugin.dimensions(out.config, basisPlugin);
-    const std::uint64_t pairs = snapshotPairCount(trainParts, out.config.delays);
-    if (pairs == 0)
-        throw InputError("session '" + session.name + "': no training part has more than " +
-                         std::to_string(out.config.delays + 1) + " samples, so there is no " +
-                         "snapshot pair for " + std::to_string(out.config.delays) + " delays");
-    const std::uint64_t evaluated = (sampleCount(trainParts) + sampleCount(testParts)) *
-                                    static_cast<std::uint64_t>(1 + request.horizon);
-    out.estimate = modelPlugin.estimate(out.config, out.dims, pairs, evaluated);
-
-    // The guard: a shared budget when given (parallel sweep cells), else one of our own.
+    // The guard (FitGuard.h): the same verdict the GUI shows for this setup. A shared budget
+    // when given (parallel sweep cells), else one of our own to reserve from.
     std::optional<MemoryBudget> ownBudget;
     MemoryBudget* guard = budget;
     if (!guard) {
         if (request.maxMemoryBytes > 0.0)
-            ownBudget.emplace(request.maxMemoryBytes, "--max-memory");
+            ownBudget.emplace(request.maxMemoryBytes, "the memory limit");
         else
             ownBudget.emplace(MemoryBudget::systemDefaultBytes(), "70% of MemAvailable");
         guard = &*ownBudget;
     }
-    const bool overRequestCap = request.maxMemoryBytes > 0.0 && budget &&
-                                out.estimate.bytes > request.maxMemoryBytes;
-    if (!guard->canEverFit(out.estimate.bytes) || overRequestCap) {
+    FitRequest assessed = request;
+    assessed.config = out.config;
+    const GuardVerdict verdict = assessFit(fitSizes(session, assessed), assessed, plugins, guard);
+    out.dims = verdict.dims;
+    out.estimate = verdict.estimate;
+    if (verdict.refused()) {
         out.status = FitStatus::Refused;
-        out.reason = overRequestCap && guard->canEverFit(out.estimate.bytes)
-                         ? MemoryBudget(request.maxMemoryBytes, "--max-memory")
-                               .refusalMessage(out.estimate, dimensionsText(out.dims))
-                         : guard->refusalMessage(out.estimate, dimensionsText(out.dims));
-        out.train = notScored(FitStatus::Refused);
-        out.test = notScored(FitStatus::Refused);
-        return out;
-    }
-
-    // The time guard: a fit that fits in memory can still run for hours (the K x K form of
-    // a wide basis is an eigen-decomposition of a K x K matrix). Refuse it with the numbers.
-    const double seconds = estimatedSeconds(out.estimate.flops);
-    if (request.maxSeconds > 0.0 && seconds > request.maxSeconds) {
-        char text[256];
-        std::snprintf(text, sizeof text,
-                      "fit needs about %.3g floating-point operations, %.0f s at the nominal "
-                      "%.0f GFLOP/s, over the --max-seconds limit of %.0f s",
-                      out.estimate.flops, seconds, kNominalFlopsPerSecond / 1e9, request.maxSeconds);
-        out.status = FitStatus::Refused;
-        out.reason = std::string(text) + " (" + dimensionsText(out.dims) +
-                     "); use a smaller degree or a sparser basis (sparse-fourier), or raise "
-                     "--max-seconds";
+        out.reason = verdict.reason;
         out.train = notScored(FitStatus::Refused);
         out.test = notScored(FitStatus::Refused);
         return out;
@@ -317,22 +233,17 @@ nlohmann::json dimensionJson(const std::optional<std::uint64_t>& v) {
 } // namespace
 
 nlohmann::json FitOutcome::toJson() const {
-    nlohmann::json j;
+    // The config's own fields (ModelConfig::toJson), then the sizes and scores of the fit.
+    nlohmann::json j = config.toJson();
     const bool lifted = !config.basis.empty();
     j["basis"] = lifted ? nlohmann::json(config.basis) : nlohmann::json(nullptr);
-    j["model"] = config.model;
     j["degree"] = lifted ? nlohmann::json(config.degree()) : nlohmann::json(nullptr);
-    j["delays"] = config.delays;
     j["basis_dim"] = dimensionJson(dims.basisDim);
     j["lifted_dim"] = dimensionJson(dims.liftedDim);
     j["regressor_dim"] = dims.regressorDim == 0 ? nlohmann::json(nullptr)
                                                 : dimensionJson(dims.regressorDim);
     if (dims.order)
         j["order"] = *dims.order;
-    if (lifted)
-        j["basis_params"] = config.basisParams;
-    j["rollout"] = toString(config.rollout);
-    j["ridge"] = config.ridge;
     j["train"] = koopman::toJson(train);
     if (trainAhead)
         j["train"]["h_step"] = koopman::toJson(*trainAhead);

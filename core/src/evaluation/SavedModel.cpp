@@ -150,6 +150,11 @@ SavedModel loadSavedModel(const nlohmann::json& saved, const PluginLookup& plugi
     }
     if (!out.model)
         throw InputError(where + ": the '" + out.modelId + "' plugin could not rebuild the model");
+    out.config = out.model->config();
+    if (saved.contains("config"))
+        out.config = ModelConfig::fromJson(saved["config"], where + ": field 'config'");
+    out.config.inputs = static_cast<int>(out.inputs.size());
+    out.config.outputs = static_cast<int>(out.outputs.size());
     out.nrmse = saved.value("nrmse", nlohmann::json::object());
     return out;
 }

@@ -177,7 +177,7 @@ PartSetScore scoreFreeRun(const Model& model, const std::vector<Part>& scaledPar
 
 PartSetScore scoreAhead(const Model& model, const std::vector<Part>& scaledParts, int horizon) {
     if (horizon < 1)
-        throw InputError("--horizon: expected an integer >= 1, got " + std::to_string(horizon));
+        throw InputError("horizon: expected an integer >= 1, got " + std::to_string(horizon));
     std::vector<Trajectory> trajectories;
     trajectories.reserve(scaledParts.size());
     for (const Part& part : scaledParts)

@@ -22,32 +22,32 @@ using Clock = std::chrono::steady_clock;
 
 void checkRequest(const SweepRequest& r, const PluginLookup& plugins) {
     if (r.models.empty())
-        throw InputError("sweep: --models lists no model");
+        throw InputError("sweep: the list of models is empty");
     bool anyKoopman = false;
     for (const auto& id : r.models) {
         const ModelPlugin* model = plugins.model ? plugins.model(id) : nullptr;
         if (!model)
-            throw InputError("sweep: --models: unknown model '" + id + "'");
+            throw InputError("sweep: unknown model '" + id + "'");
         anyKoopman = anyKoopman || model->needsBasis();
     }
     if (anyKoopman && r.bases.empty())
-        throw InputError("sweep: --bases lists no basis");
+        throw InputError("sweep: the list of bases is empty (a model with a basis needs one)");
     for (const auto& id : r.bases)
         if (!plugins.basis || !plugins.basis(id))
-            throw InputError("sweep: --bases: unknown basis '" + id + "'");
+            throw InputError("sweep: unknown basis '" + id + "'");
     if (r.ssmBaseline && (!plugins.model || !plugins.model(r.baselineModel)))
-        throw InputError("sweep: --baseline: unknown model '" + r.baselineModel + "'");
+        throw InputError("sweep: unknown baseline model '" + r.baselineModel + "'");
     if (r.degreeFrom < 1 || r.degreeTo < r.degreeFrom)
-        throw InputError("sweep: --degrees must be P1-P2 with 1 <= P1 <= P2, got " +
+        throw InputError("sweep: the degree range (ρ) must be P1-P2 with 1 <= P1 <= P2, got " +
                          std::to_string(r.degreeFrom) + "-" + std::to_string(r.degreeTo));
     if (r.delaysFrom < 0 || r.delaysTo < r.delaysFrom)
-        throw InputError("sweep: --delays must be D1-D2 with 0 <= D1 <= D2, got " +
+        throw InputError("sweep: the delay range (d) must be D1-D2 with 0 <= D1 <= D2, got " +
                          std::to_string(r.delaysFrom) + "-" + std::to_string(r.delaysTo));
     if (!(r.validationFraction > 0.0 && r.validationFraction < 1.0))
-        throw InputError("sweep: --validation must lie strictly between 0 and 1, got " +
+        throw InputError("sweep: the validation fraction must lie strictly between 0 and 1, got " +
                          std::to_string(r.validationFraction));
     if (r.horizon < 0)
-        throw InputError("sweep: --horizon must be >= 0");
+        throw InputError("sweep: horizon must be >= 0");
 }
 
 /// The cells in the documented order: delays, model, basis, degree; baselines last per d.
@@ -78,7 +78,7 @@ std::vector<SweepCell> planCells(const SweepRequest& r, const PluginLookup& plug
                     cells.push_back(std::move(c));
                 }
         }
-        // A basis-free model named in --models is a baseline too (one per delay count).
+        // A basis-free model among the models is a baseline too (one per delay count).
         for (const auto& model : r.models)
             if (!plugins.model(model)->needsBasis())
                 addBaseline(model);
@@ -253,7 +253,7 @@ SweepResult runSweep(const Session& session, const SweepRequest& request,
     std::unique_ptr<MemoryBudget> ownBudget;
     if (!budget) {
         ownBudget = request.maxMemoryBytes > 0.0
-                        ? std::make_unique<MemoryBudget>(request.maxMemoryBytes, "--max-memory")
+                        ? std::make_unique<MemoryBudget>(request.maxMemoryBytes, "the memory limit")
                         : std::make_unique<MemoryBudget>(MemoryBudget::systemDefaultBytes(),
                                                          "70% of MemAvailable");
         budget = ownBudget.get();

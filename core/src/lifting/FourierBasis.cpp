@@ -64,7 +64,7 @@ void FourierBasis::evaluate(const Eigen::Ref<const Matrix>& v, Eigen::Ref<Matrix
         auto block = out.middleRows(r0, rows);
         for (Index n = 0; n < size_; ++n) {
             const int top = increment(digit, radix);
-            for (int k = top; k >= 1; --k) {
+            for (int k = top; k >= 1; k--) {
                 const double* above = level[std::size_t(k) + 1];
                 const int code = digit[std::size_t(k)];
                 if (code == 0) {

@@ -68,7 +68,7 @@ Trajectory simulateBatch(BatchStepper& stepper, const Part& part, const DelayEmb
 Trajectory predictAheadBatch(BatchStepper& stepper, const Part& part,
                              const DelayEmbedding& embedding, int horizon, Index batchRows) {
     if (horizon < 1)
-        throw InputError("--horizon: must be >= 1, got " + std::to_string(horizon));
+        throw InputError("horizon: must be >= 1, got " + std::to_string(horizon));
     const Index k = part.y.rows();
     const Index d = embedding.delays;
     Trajectory out;

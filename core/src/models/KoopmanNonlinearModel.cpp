@@ -19,7 +19,7 @@ namespace {
 std::shared_ptr<const Basis> checkedBasis(const ModelConfig& config,
                                           std::shared_ptr<const Basis> basis) {
     if (!basis)
-        throw InputError("model 'nonlinear' needs a basis (--basis)");
+        throw InputError("model 'nonlinear' needs a basis");
     const int p = koopmanBasisVariables(KoopmanKind::Nonlinear, config.outputs, config.inputs,
                                         config.delays);
     if (basis->variables() != p)

@@ -28,14 +28,11 @@ int intField(const nlohmann::json& params, const char* key, int min) {
 } // namespace
 
 nlohmann::json koopmanParametersJson(const ModelConfig& config) {
-    return {{"degree", config.degree()},
-            {"delays", config.delays},
-            {"ridge", config.ridge},
-            {"seed", config.basisParams.value("seed", 0)},
-            {"rollout", toString(config.rollout)},
-            {"inputs", config.inputs},
-            {"outputs", config.outputs},
-            {"basis_params", config.basisParams}};
+    nlohmann::json j = config.toJson();
+    j["degree"] = config.degree(); // CONTRACT.md names it in every saved Koopman model
+    j["inputs"] = config.inputs;
+    j["outputs"] = config.outputs;
+    return j;
 }
 
 ModelConfig koopmanConfigFromJson(KoopmanKind kind, const nlohmann::json& saved) {
@@ -50,23 +47,21 @@ ModelConfig koopmanConfigFromJson(KoopmanKind kind, const nlohmann::json& saved)
         bad("parameters", "is missing or not an object");
     const auto& params = saved["parameters"];
 
-    ModelConfig config;
-    config.model = id;
-    config.delays = intField(params, "delays", 0);
-    config.inputs = intField(params, "inputs", 0);
-    config.outputs = intField(params, "outputs", 1);
+    // The required fields, with the messages saved models have always had; then the one
+    // reader of a config (ModelConfig::fromJson) takes every field, old layouts included.
+    (void)intField(params, "delays", 0);
     if (!params.contains("ridge") || !params["ridge"].is_number() ||
         !std::isfinite(params["ridge"].get<double>()) || params["ridge"].get<double>() < 0.0)
         bad("parameters.ridge", "must be a number >= 0");
-    config.ridge = params["ridge"].get<double>();
     if (!params.contains("rollout") || !params["rollout"].is_string())
         bad("parameters.rollout", "is missing");
-    config.rollout = rolloutFromString(params["rollout"].get<std::string>());
-    if (params.contains("basis_params")) {
-        if (!params["basis_params"].is_object())
-            bad("parameters.basis_params", "must be an object");
-        config.basisParams = params["basis_params"];
-    }
+    if (params.contains("basis_params") && !params["basis_params"].is_object())
+        bad("parameters.basis_params", "must be an object");
+    ModelConfig config = ModelConfig::fromJson(params, "saved model: parameters");
+    config.model = id;
+    config.inputs = intField(params, "inputs", 0);
+    config.outputs = intField(params, "outputs", 1);
+    config.basis.clear();
     if (saved.contains("basis") && saved["basis"].is_object() && saved["basis"].contains("id") &&
         saved["basis"]["id"].is_string())
         config.basis = saved["basis"]["id"].get<std::string>();

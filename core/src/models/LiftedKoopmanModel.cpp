@@ -24,7 +24,7 @@ std::shared_ptr<const Basis> checkedBasis(KoopmanKind kind, const ModelConfig& c
     if (kind == KoopmanKind::Nonlinear)
         throw InputError("LiftedKoopmanModel is the linear or bilinear model, not 'nonlinear'");
     if (!basis)
-        throw InputError(std::string("model '") + toString(kind) + "' needs a basis (--basis)");
+        throw InputError(std::string("model '") + toString(kind) + "' needs a basis");
     const int p = koopmanBasisVariables(kind, config.outputs, config.inputs, config.delays);
     if (basis->variables() != p)
         throw InputError(std::string("model '") + toString(kind) + "': the basis has " +

@@ -117,7 +117,7 @@ Matrix solveGram(const Matrix& gram, const Matrix& cross, double ridge) {
                              std::to_string(gram.cols()) + " Gram does not match a " +
                              std::to_string(cross.rows()) + "-row right-hand side");
     if (!(ridge >= 0.0))
-        throw InputError("--ridge: must be >= 0, got " + std::to_string(ridge));
+        throw InputError("ridge (λ): must be >= 0, got " + std::to_string(ridge));
     if (!gram.allFinite() || !cross.allFinite())
         throw NumericalError("the normal equations hold a non-finite value (the lifted data "
                              "overflow: lower the degree or check the data)");

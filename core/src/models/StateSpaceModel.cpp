@@ -126,24 +126,36 @@ Vector fitInitialState(const LtiSystem& sys, const Matrix& u, const Matrix& y, I
                            y.topRows(len).transpose(), 0, len);
 }
 
+int StateSpaceModel::requestedOrder(const ModelConfig& config) {
+    const nlohmann::json& params = config.modelParams;
+    if (!params.is_object() || !params.contains("order") || params["order"].is_null())
+        return 0;
+    const nlohmann::json& order = params["order"];
+    if (!order.is_number_integer() || order.get<long long>() < 0 ||
+        order.get<long long>() > 1000000)
+        throw InputError("ssm: order (n_x) must be an integer >= 0 (0 = by the singular-value "
+                         "gap), got " +
+                         order.dump());
+    return order.get<int>();
+}
+
 StateSpaceModel::StateSpaceModel(ModelConfig config) : config_(std::move(config)) {
     config_.model = "ssm";
     config_.basis.clear();
-    if (config_.order < 0)
-        throw InputError("ssm: --order must be >= 0 (0 = by the singular-value gap), got " +
-                         std::to_string(config_.order));
+    (void)requestedOrder(config_);
     if (config_.delays < 0)
-        throw InputError("ssm: --delays must be >= 0, got " + std::to_string(config_.delays));
+        throw InputError("ssm: delays (d) must be >= 0, got " + std::to_string(config_.delays));
 }
 
 ModelDimensions StateSpaceModel::dimensionsFor(const ModelConfig& config,
                                                std::optional<int> fittedOrder) {
     ModelDimensions dims;
     dims.variables = 0;
+    const int requested = requestedOrder(config);
     if (fittedOrder)
         dims.order = fittedOrder;
-    else if (config.order > 0)
-        dims.order = config.order;
+    else if (requested > 0)
+        dims.order = requested;
     if (dims.order) {
         // The regression of one step is [x_k; u_k] -> [x_{k+1}; y_k]: n_x + m columns.
         dims.regressorDim = static_cast<std::uint64_t>(*dims.order + config.inputs);
@@ -157,9 +169,10 @@ ResourceEstimate StateSpaceModel::estimateFor(const ModelConfig& config,
                                               std::uint64_t evaluatedSamples) {
     const double s = kBlockRows;
     const double m = std::max(1, config.inputs), n = std::max(1, config.outputs);
+    const int requested = requestedOrder(config);
     const double nx =
-        config.order > 0
-            ? config.order
+        requested > 0
+            ? requested
             : std::min(9.0, static_cast<double>(maximalOrder(kBlockRows, static_cast<int>(n))));
     const double width = 2.0 * s * (m + n);
     const double columns = static_cast<double>(trainingPairs);
@@ -188,7 +201,7 @@ ResourceEstimate StateSpaceModel::estimateFor(const ModelConfig& config,
     text << "N4SID: block-Hankel data " << width << " x " << columns
          << " columns, LQ streamed in blocks of " << block << " (" << hankelBytes / 1e6
          << " MB); B/D/x0 regression " << unknowns << " columns (" << regressionBytes / 1e6
-         << " MB); n_x = " << nx << (config.order > 0 ? "" : " (upper bound, automatic order)");
+         << " MB); n_x = " << nx << (requested > 0 ? "" : " (upper bound, automatic order)");
     e.breakdown = text.str();
     return e;
 }
@@ -232,7 +245,7 @@ void StateSpaceModel::fit(const std::vector<Part>& scaledTrain, CancelFlag cance
 
     N4sidOptions options;
     options.blockRows = kBlockRows;
-    options.order = config_.order;
+    options.order = requestedOrder(config_);
     N4sidResult result = identifyN4sid(segments, options, cancel);
     system_ = std::move(result.system);
     singularValues_ = std::move(result.singularValues);
@@ -283,7 +296,7 @@ Trajectory StateSpaceModel::simulate(const Part& scaledPart) const {
 Trajectory StateSpaceModel::predictAhead(const Part& scaledPart, int horizon) const {
     requireFitted(scaledPart);
     if (horizon < 1)
-        throw InputError("ssm: --horizon must be >= 1, got " + std::to_string(horizon));
+        throw InputError("ssm: horizon must be >= 1, got " + std::to_string(horizon));
     const Matrix ut = (scaledPart.u.rowwise() - inputMean_).transpose();
     const Matrix yt = (scaledPart.y.rowwise() - outputMean_).transpose();
     const Index samples = ut.cols();
@@ -325,7 +338,7 @@ nlohmann::json StateSpaceModel::toJson() const {
     nlohmann::json j = config_.toJson();
     j["model"] = "ssm";
     j["order"] = system_.order();
-    j["order_requested"] = config_.order;
+    j["order_requested"] = requestedOrder(config_);
     j["block_rows"] = kBlockRows;
     j["inputs"] = system_.inputs();
     j["outputs"] = system_.outputs();
@@ -346,10 +359,19 @@ StateSpaceModel StateSpaceModel::fromJson(const nlohmann::json& saved) {
     if (saved.contains("model") && saved["model"] != "ssm")
         throw InputError("saved model: field 'model' is " + saved["model"].dump() +
                          ", expected \"ssm\"");
-    ModelConfig config;
+    (void)requireInt(saved, "delays", 0);
+    // The config the model was saved with (ModelConfig::toJson at the top level); the
+    // requested order is the model's own "order_requested" ("order" is the fitted n_x).
+    ModelConfig config = ModelConfig::fromJson(saved, "saved model");
     config.model = "ssm";
-    config.delays = requireInt(saved, "delays", 0);
-    config.order = saved.contains("order_requested") ? requireInt(saved, "order_requested", 0) : 0;
+    config.basis.clear();
+    config.basisParams = nlohmann::json::object();
+    const int requested =
+        saved.contains("order_requested") ? requireInt(saved, "order_requested", 0) : 0;
+    if (requested > 0)
+        config.modelParams["order"] = requested;
+    else
+        config.modelParams.erase("order");
     StateSpaceModel model(config);
     LtiSystem& sys = model.system_;
     sys.A = matrixField(saved, "A");

@@ -25,7 +25,7 @@ public:
              std::uint64_t trainingPairs, std::uint64_t evaluatedSamples) const override {
         koopman::ModelConfig sized = config;
         if (dims.order)
-            sized.order = *dims.order;
+            sized.modelParams["order"] = *dims.order;
         return koopman::StateSpaceModel::estimateFor(sized, trainingPairs, evaluatedSamples);
     }
 

@@ -9,3 +9,15 @@ foreach(plugin kw_basis_monomial kw_basis_gaussian kw_model_linear kw_model_nonl
         add_dependencies(test_fit_predict_cli ${plugin})
     endif()
 endforeach()
+
+# The options of fit and sweep generated from the plugins' schemas.
+kw_add_test(test_parameter_options_cli SOURCES ParameterOptionsCliTest.cpp
+            LIBS koopman_registry LABELS app cli)
+if(TARGET koopman-cli)
+    add_dependencies(test_parameter_options_cli koopman-cli)
+endif()
+foreach(plugin kw_basis_monomial kw_basis_gaussian kw_model_linear kw_model_ssm)
+    if(TARGET ${plugin})
+        add_dependencies(test_parameter_options_cli ${plugin})
+    endif()
+endforeach()

@@ -15,6 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fstream>
+
 namespace {
 
 struct CliResult {
@@ -229,6 +231,30 @@ private slots:
         QVERIFY(unknown.exitCode != 0);
         QVERIFY2(unknown.err.trimmed().contains(QStringLiteral("--run: no run 'run-9'")),
                  qPrintable(unknown.err));
+    }
+
+    void modelsSavedByAnEarlierBuildPredictTheSame_data() {
+        QTest::addColumn<QString>("name");
+        for (const char* name : {"klm-monomial", "klm-gaussian", "knm-gaussian", "ssm-order3"})
+            QTest::newRow(name) << QString::fromLatin1(name);
+    }
+    void modelsSavedByAnEarlierBuildPredictTheSame() {
+        QFETCH(QString, name);
+        const std::filesystem::path dir = kwtest::dataDir() / "legacy-models";
+        const QString model =
+            QString::fromStdString((dir / (name.toStdString() + ".MODEL.json")).string());
+        std::ifstream in(dir / (name.toStdString() + ".predict.json"));
+        const nlohmann::json expected = nlohmann::json::parse(in);
+        const CliResult r =
+            runCli({QStringLiteral("predict"), model, sessionDir(), QStringLiteral("--json")});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        const nlohmann::json predicted = parse(r.out);
+        // Identical numbers, not merely close: the same model, the same arithmetic.
+        for (const char* role : {"train", "test"})
+            QVERIFY2(
+                predicted[role] == expected[role],
+                (std::string(role) + ": " + predicted[role].dump() + " vs " + expected[role].dump())
+                    .c_str());
     }
 };
 

@@ -11,6 +11,8 @@ kw_add_test(test_memory_budget SOURCES MemoryBudgetTest.cpp LIBS koopman_evaluat
             LABELS core evaluation)
 kw_add_test(test_fit_runner SOURCES FitRunnerTest.cpp ScriptedModel.h PluginFixture.h
             LIBS koopman_evaluation koopman_registry LABELS core evaluation)
+kw_add_test(test_fit_guard SOURCES FitGuardTest.cpp PluginFixture.h
+            LIBS koopman_evaluation koopman_registry LABELS core evaluation)
 kw_add_test(test_conformance SOURCES ConformanceTest.cpp PluginFixture.h
             LIBS koopman_evaluation koopman_registry LABELS core evaluation conformance)
 
@@ -21,5 +23,6 @@ foreach(plugin kw_basis_monomial kw_basis_hermite kw_basis_gaussian kw_basis_fou
     if(TARGET ${plugin})
         add_dependencies(test_fit_runner ${plugin})
         add_dependencies(test_conformance ${plugin})
+        add_dependencies(test_fit_guard ${plugin})
     endif()
 endforeach()

@@ -39,11 +39,11 @@ koopman::FitRequest requestFor(const json& c) {
         else if (name == "--horizon")
             r.horizon = std::stoi(value);
         else if (name == "--seed")
-            r.config.basisParams["seed"] = std::stoll(value);
+            r.config.seed = std::stoull(value);
         else if (name == "--sigma")
             r.config.basisParams["sigma"] = std::stod(value);
         else if (name == "--order")
-            r.config.order = std::stoi(value);
+            r.config.modelParams["order"] = std::stoi(value);
         else
             throw std::runtime_error("conformance case uses an argument this test does not map: " + name);
     }

@@ -1,6 +1,6 @@
-// runFit around the models: the guard (refusal with numbers, --max-memory, a shared budget),
+// runFit around the models: the guard (refusal with numbers, a memory limit, a shared budget),
 // failures reported as a status, the validation hold-out of Algorithm 1, unknown plugin ids,
-// the fit --json object, and MODEL.json saved and loaded back.
+// the `fit` JSON object, and MODEL.json saved and loaded back.
 #include "PluginFixture.h"
 #include "ScriptedModel.h"
 #include "TestSupport.h"
@@ -190,16 +190,18 @@ private slots:
         QVERIFY(outcome.toJson().contains("validation"));
     }
 
-    void rejectsBadRequestsNamingTheOption() {
+    void rejectsBadRequestsNamingTheParameter() {
         ScriptedModelPlugin plugin;
         auto r = scriptedRequest();
         r.config.delays = -1;
-        QVERIFY(messageOf([&] { (void)koopman::runFit(session_, r, lookupOf(plugin)); })
-                    .startsWith(QStringLiteral("--delays")));
+        QVERIFY(messageOf([&] {
+                    (void)koopman::runFit(session_, r, lookupOf(plugin));
+                }).startsWith(QStringLiteral("delays (d): ")));
         r = scriptedRequest();
         r.horizon = -2;
-        QVERIFY(messageOf([&] { (void)koopman::runFit(session_, r, lookupOf(plugin)); })
-                    .startsWith(QStringLiteral("--horizon")));
+        QVERIFY(messageOf([&] {
+                    (void)koopman::runFit(session_, r, lookupOf(plugin));
+                }).startsWith(QStringLiteral("horizon: ")));
         r = scriptedRequest();
         r.config.model = "xyz";
         const QString unknown =
@@ -215,7 +217,7 @@ private slots:
         QVERIFY2(m.contains(QStringLiteral("monomial")), qPrintable(m));
         const QString missing = messageOf(
             [&] { (void)koopman::runFit(session_, request("", "linear", 2), plugins_->lookup()); });
-        QVERIFY2(missing.startsWith(QStringLiteral("--basis")), qPrintable(missing));
+        QCOMPARE(missing, QStringLiteral("model 'linear' needs a basis"));
     }
 
     void guardRefusesFourierOnTenVariables() {
@@ -254,7 +256,7 @@ private slots:
         const auto refused = koopman::runFit(session_, r, plugins_->lookup());
         QCOMPARE(refused.status, FitStatus::Refused);
         const QString reason = QString::fromStdString(refused.reason);
-        QVERIFY2(reason.contains(QStringLiteral("--max-seconds")), qPrintable(reason));
+        QVERIFY2(reason.contains(QStringLiteral("time limit")), qPrintable(reason));
         QVERIFY2(reason.contains(QStringLiteral("floating-point operations")), qPrintable(reason));
         QVERIFY(!refused.model);
         r.maxSeconds = 0.0; // no limit
@@ -264,7 +266,7 @@ private slots:
     void savedModelReproducesTheTestNrmse() {
         requirePlugins("gaussian", "nonlinear");
         auto r = request("gaussian", "nonlinear", 3);
-        r.config.basisParams["seed"] = 5;
+        r.config.seed = 5;
         const auto outcome = koopman::runFit(session_, r, plugins_->lookup());
         QCOMPARE(outcome.status, FitStatus::Ok);
         const nlohmann::json saved = koopman::savedModelJson(outcome, session_, "0.1.0");
@@ -277,6 +279,9 @@ private slots:
         const auto loaded =
             koopman::loadSavedModel(nlohmann::json::parse(saved.dump()), plugins_->lookup());
         koopman::checkChannels(loaded, session_);
+        // The config the fit recorded comes back whole (the seed, σ's default left unset).
+        QVERIFY2(loaded.config == outcome.config, saved["config"].dump().c_str());
+        QCOMPARE(loaded.model->config().seed, std::uint64_t(5));
         std::vector<Part> test;
         for (const Part& p : koopman::partsOf(session_, koopman::PartRole::Test))
             test.push_back(loaded.scaling.scalePart(p));

@@ -12,7 +12,7 @@
 #include "koopman/lifting/MonomialBasis.h"
 #include "koopman/lifting/SparseFourierBasis.h"
 #include "koopman/plugin/BasisPlugin.h"
-#include "koopman/plugin/PluginMetadata.h"
+#include "koopman/schema/PluginMetadata.h"
 
 #include <QDir>
 #include <QJsonDocument>
@@ -81,17 +81,17 @@ void BasisPluginsTest::eachPlugin() {
     QCOMPARE(meta.apiVersion, kPluginApiVersion);
     QVERIFY(!meta.description.empty());
     QVERIFY(!meta.parameters.empty());
-    const PluginParameter& degree = meta.parameters.front();
-    QCOMPARE(degree.name, std::string("degree"));
-    QCOMPARE(degree.type, std::string("int"));
+    const ParameterSpec& degree = meta.parameters[0];
+    QCOMPARE(degree.id, std::string("degree"));
+    QCOMPARE(degree.type, ParameterType::Int);
     QCOMPARE(degree.defaultValue.get<int>(), 2);
     QCOMPARE(*degree.min, 1.0);
     QCOMPARE(*degree.max, double(maxDegree)); // the metadata says what create() enforces
     if (id == QLatin1String("gaussian")) {
         QCOMPARE(meta.parameters.size(), std::size_t(3));
-        QCOMPARE(meta.parameters[1].name, std::string("sigma"));
+        QCOMPARE(meta.parameters[1].id, std::string("sigma"));
         QCOMPARE(meta.parameters[1].defaultValue.get<double>(), 1.0);
-        QCOMPARE(meta.parameters[2].name, std::string("seed"));
+        QCOMPARE(meta.parameters[2].id, std::string("seed"));
         QCOMPARE(meta.parameters[2].defaultValue.get<int>(), 0);
     }
 

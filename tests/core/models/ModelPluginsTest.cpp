@@ -42,7 +42,7 @@ private slots:
         QCOMPARE(m->apiVersion, kPluginApiVersion);
         const auto find = [&](const std::string& name) {
             return std::find_if(m->parameters.begin(), m->parameters.end(),
-                                [&](const PluginParameter& p) { return p.name == name; });
+                                [&](const ParameterSpec& p) { return p.id == name; });
         };
         QVERIFY(find("delays") != m->parameters.end());
         QCOMPARE(find("delays")->defaultValue.get<int>(), 1);
@@ -78,7 +78,7 @@ private slots:
         const ModelPlugin* plugin = registry_->model(model.toStdString());
         const BasisPlugin* gaussian = registry_->basis("gaussian");
         ModelConfig c = kwmodels::config(model.toStdString(), "gaussian", 5, 1, 1, 1);
-        c.basisParams["seed"] = 3;
+        c.seed = 3;
         auto fitted = plugin->create(c, gaussian);
         QCOMPARE(fitted->id(), model.toStdString());
         fitted->fit({kwmodels::polynomialPart(300, 1)});

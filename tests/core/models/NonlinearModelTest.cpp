@@ -9,6 +9,7 @@
 #include "koopman/models/MinNormSolver.h"
 #include "koopman/models/SnapshotRegression.h"
 #include "koopman/prep/SnapshotPairs.h"
+#include "koopman/schema/FitParameters.h"
 
 #include <QObject>
 #include <QtTest>
@@ -24,7 +25,7 @@ std::unique_ptr<KoopmanNonlinearModel> fittedKnm(const std::string& basisId, int
                                                  nlohmann::json extra = nlohmann::json::object()) {
     auto c = config("nonlinear", basisId, degree, delays, 1, 1);
     for (auto it = extra.begin(); it != extra.end(); ++it)
-        c.basisParams[it.key()] = it.value();
+        setParameter(c, ParameterOwner::Basis, it.key(), it.value());
     const int p = koopmanBasisVariables(KoopmanKind::Nonlinear, 1, 1, delays);
     auto model = std::make_unique<KoopmanNonlinearModel>(c, basis(basisId, p, degree, extra));
     model->fit(train);
@@ -109,7 +110,8 @@ private slots:
         for (const KoopmanKind kind : {KoopmanKind::Linear, KoopmanKind::Bilinear}) {
             for (const Rollout r : {Rollout::Lifted, Rollout::Relifted}) {
                 auto c = config(toString(kind), "gaussian", 4, 1, 1, 1);
-                c.basisParams.update(extra);
+                for (auto it = extra.begin(); it != extra.end(); ++it)
+                    setParameter(c, ParameterOwner::Basis, it.key(), it.value());
                 c.rollout = r;
                 LiftedKoopmanModel model(kind, c, basis("gaussian", 3, 4, extra));
                 model.fit(train);

@@ -28,7 +28,8 @@ class SsmPluginTest : public QObject {
         FitRequest r;
         r.config.model = "ssm";
         r.config.delays = 1;
-        r.config.order = order;
+        if (order > 0)
+            r.config.modelParams["order"] = order;
         return r;
     }
 
@@ -45,9 +46,9 @@ private slots:
         const PluginMetadata* meta = &entry->metadata;
         QCOMPARE(QString::fromStdString(meta->kind), QStringLiteral("model"));
         QCOMPARE(meta->apiVersion, kPluginApiVersion);
-        QCOMPARE(QString::fromStdString(meta->parameters.at(0).name), QStringLiteral("order"));
-        QCOMPARE(meta->parameters.at(0).defaultValue.get<int>(), 0);
-        QCOMPARE(*meta->parameters.at(0).min, 0.0);
+        QCOMPARE(QString::fromStdString(meta->parameters[0].id), QStringLiteral("order"));
+        QCOMPARE(meta->parameters[0].defaultValue.get<int>(), 0);
+        QCOMPARE(*meta->parameters[0].min, 0.0);
         const ModelPlugin* plugin = registry_.model("ssm");
         QVERIFY(!plugin->needsBasis());
         QCOMPARE(plugin->basisVariables(2, 3, 1), 0);

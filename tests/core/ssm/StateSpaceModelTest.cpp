@@ -106,7 +106,8 @@ double nrmse(const Matrix& measured, const Matrix& predicted, Index first) {
 ModelConfig ssmConfig(int order = 0) {
     ModelConfig c;
     c.model = "ssm";
-    c.order = order;
+    if (order > 0)
+        c.modelParams["order"] = order;
     c.delays = 1;
     return c;
 }

@@ -288,16 +288,21 @@ private slots:
                 result.baselineFor(2)->outcome.test.samples);
     }
 
-    void badRequestsNameTheOption_data() {
+    void badRequestsNameTheParameter_data() {
         QTest::addColumn<QString>("field");
         QTest::addColumn<QString>("named");
-        QTest::newRow("unknown basis") << "basis" << "--bases";
-        QTest::newRow("unknown model") << "model" << "--models";
-        QTest::newRow("degrees out of order") << "degrees" << "--degrees";
-        QTest::newRow("delays out of order") << "delays" << "--delays";
-        QTest::newRow("validation 0") << "validation" << "--validation";
+        QTest::newRow("unknown basis") << "basis"
+                                       << "unknown basis 'no-such-basis'";
+        QTest::newRow("unknown model") << "model"
+                                       << "unknown model 'no-such-model'";
+        QTest::newRow("degrees out of order") << "degrees"
+                                              << "degree range (ρ)";
+        QTest::newRow("delays out of order") << "delays"
+                                             << "delay range (d)";
+        QTest::newRow("validation 0") << "validation"
+                                      << "validation fraction";
     }
-    void badRequestsNameTheOption() {
+    void badRequestsNameTheParameter() {
         QFETCH(QString, field);
         QFETCH(QString, named);
         SweepRequest r = smallRequest();
@@ -315,7 +320,8 @@ private slots:
             (void)run(r);
             QFAIL("no InputError");
         } catch (const koopman::InputError& e) {
-            QVERIFY2(QString(e.what()).contains(named), e.what());
+            QVERIFY2(QString::fromUtf8(e.what()).contains(named), e.what());
+            QVERIFY2(!QString::fromUtf8(e.what()).contains(QStringLiteral("--")), e.what());
         }
     }
 

@@ -28,4 +28,7 @@ struct Part {
 /// parts of the given role, in run order then row order.
 [[nodiscard]] std::vector<Part> partsOf(const Session& session, PartRole role);
 
+/// The sample counts of partsOf(session, role), in the same order, without copying rows.
+[[nodiscard]] std::vector<Index> partLengths(const Session& session, PartRole role);
+
 } // namespace koopman

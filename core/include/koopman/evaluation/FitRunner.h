@@ -5,6 +5,7 @@
 #include "koopman/plugin/BasisPlugin.h"
 #include "koopman/plugin/ModelPlugin.h"
 #include "koopman/prep/Scaling.h"
+#include "koopman/schema/PluginMetadata.h"
 
 #include <nlohmann/json.hpp>
 
@@ -26,6 +27,9 @@ struct PluginLookup {
     /// Optional: the ids known for a kind ("basis" or "model"), so that an unknown id's
     /// error can list them. May be left empty.
     std::function<std::vector<std::string>(const std::string& kind)> ids;
+    /// Optional: the parsed metadata of a plugin (kind "basis" or "model"), null when
+    /// unknown. When given, runFit validates every parameter against the schema.
+    std::function<const PluginMetadata*(const std::string& kind, const std::string& id)> metadata;
 };
 
 /// @brief One fit, as `koopman-cli fit` asks for it.
@@ -40,7 +44,7 @@ struct FitRequest {
                                      ///< score the last F (METHOD.md §8) into `validation`
 };
 
-/// @brief Everything a fit produced: the `fit --json` object of CONTRACT.md, plus the model.
+/// @brief Everything a fit produced: the `fit` JSON object of CONTRACT.md, plus the model.
 struct FitOutcome {
     ModelConfig config;
     ModelDimensions dims;

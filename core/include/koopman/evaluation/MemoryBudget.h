@@ -13,7 +13,7 @@ namespace koopman {
 
 /// The rate the time estimate assumes: a conservative 2 GFLOP/s for one fit on one core.
 constexpr double kNominalFlopsPerSecond = 2e9;
-/// Share of MemAvailable a budget takes when the user gives no --max-memory.
+/// Share of MemAvailable a budget takes when the user sets no memory limit.
 constexpr double kDefaultMemoryFraction = 0.7;
 
 /// Seconds a fit of `flops` operations takes at kNominalFlopsPerSecond.
@@ -24,7 +24,8 @@ constexpr double kDefaultMemoryFraction = 0.7;
 
 /// "123", "512K", "1.5M", "16G" (binary: K = 1024; "KB", "KiB", "MB", … also accepted, and a
 /// trailing "B"). Throws InputError naming `option` for anything else or a value <= 0.
-[[nodiscard]] double parseByteSize(const std::string& text, const std::string& option = "--max-memory");
+[[nodiscard]] double parseByteSize(const std::string& text,
+                                   const std::string& option = "memory limit");
 
 /// MemAvailable of /proc/meminfo in bytes (the free physical pages where that file is
 /// missing); 0 when neither can be read.
@@ -38,7 +39,7 @@ constexpr double kDefaultMemoryFraction = 0.7;
 class MemoryBudget {
 public:
     /// A budget of `totalBytes` (> 0); `source` says where the number comes from, for
-    /// messages ("--max-memory", "70% of MemAvailable").
+    /// messages ("the memory limit", "70% of MemAvailable").
     MemoryBudget(double totalBytes, std::string source);
     /// kDefaultMemoryFraction of availableSystemMemory() (4 GiB when that is unknown).
     [[nodiscard]] static double systemDefaultBytes();

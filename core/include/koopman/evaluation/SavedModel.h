@@ -27,6 +27,9 @@ struct SavedModel {
     ChannelList outputs;
     std::string modelId;
     std::string basisId;             ///< empty for models without a basis (ssm)
+    /// The config it was fitted with (the envelope's "config", ModelConfig::fromJson; the
+    /// model's own config when a file has none).
+    ModelConfig config;
     nlohmann::json nrmse;            ///< {"train", "test"} as scored when it was saved
 };
 

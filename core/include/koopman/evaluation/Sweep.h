@@ -79,7 +79,7 @@ struct SweepResult {
     [[nodiscard]] const SweepCell* bestOf(const std::string& basis, const std::string& model,
                                           int delays) const;
 
-    /// One result: the cell's `fit --json` object plus "best", "validation" and
+    /// One result: the cell's `fit` JSON object plus "best", "validation" and
     /// "improvement_over_ssm".
     [[nodiscard]] nlohmann::json cellJson(const SweepCell& cell) const;
     /// `{ "results": [...], "baseline": [...], "request": {...}, "seconds": … }`

@@ -28,12 +28,12 @@ void forEachGradedMultiIndex(int width, int minDegree, int maxDegree, Visit&& vi
             // behind it there.
             int j = width - 2;
             while (j >= 0 && s[std::size_t(j)] == 0)
-                --j;
+                j--;
             if (j < 0)
                 break;
             const int tail = s[std::size_t(width - 1)];
             s[std::size_t(width - 1)] = 0;
-            --s[std::size_t(j)];
+            s[std::size_t(j)]--;
             s[std::size_t(j + 1)] = tail + 1;
         }
     }

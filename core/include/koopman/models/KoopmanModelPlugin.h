@@ -28,7 +28,7 @@ public:
                                              const BasisPlugin* basis) const override {
         const BasisPlugin& b = requireBasis(basis);
         const int p = basisVariables(config.outputs, config.inputs, config.delays);
-        return koopmanDimensions(kind_, config, b.basisDimension(p, config.basisParams),
+        return koopmanDimensions(kind_, config, b.basisDimension(p, config.basisArguments()),
                                  b.containsLinearTerms());
     }
 
@@ -41,7 +41,7 @@ public:
     [[nodiscard]] std::unique_ptr<Model> create(const ModelConfig& config,
                                                 const BasisPlugin* basis) const override {
         const int p = basisVariables(config.outputs, config.inputs, config.delays);
-        std::shared_ptr<const Basis> built = requireBasis(basis).create(p, config.basisParams);
+        std::shared_ptr<const Basis> built = requireBasis(basis).create(p, config.basisArguments());
         if (kind_ == KoopmanKind::Nonlinear)
             return std::make_unique<KoopmanNonlinearModel>(config, std::move(built));
         return std::make_unique<LiftedKoopmanModel>(kind_, config, std::move(built));
@@ -60,8 +60,7 @@ public:
 private:
     const BasisPlugin& requireBasis(const BasisPlugin* basis) const {
         if (!basis)
-            throw InputError(std::string("model '") + toString(kind_) +
-                             "' needs a basis (--basis and --degree)");
+            throw InputError(std::string("model '") + toString(kind_) + "' needs a basis");
         return *basis;
     }
 

@@ -8,7 +8,8 @@
 
 namespace koopman {
 
-/// {"degree", "delays", "ridge", "seed", "rollout", "inputs", "outputs", "basis_params"}.
+/// ModelConfig::toJson() plus "degree", "inputs" and "outputs": {"model", "basis", "degree",
+/// "delays", "ridge", "seed", "rollout", "inputs", "outputs", "basis_params", "model_params"}.
 [[nodiscard]] nlohmann::json koopmanParametersJson(const ModelConfig& config);
 
 /// The config of a saved model (its "model", "parameters" and "basis" id). Throws InputError

@@ -51,8 +51,13 @@ struct LtiSystem {
 /// see docs/ssm.md (state re-estimated from the last L measured samples up to j).
 class StateSpaceModel final : public Model {
 public:
-    /// Unfitted model; config.order 0 = by the singular-value gap.
+    /// Unfitted model; the order (config.modelParams["order"]) 0 or unset = by the
+    /// singular-value gap.
     explicit StateSpaceModel(ModelConfig config);
+
+    /// n_x as requested: config.modelParams["order"], 0 when unset. Throws InputError naming
+    /// the parameter for a value that is not an integer >= 0.
+    [[nodiscard]] static int requestedOrder(const ModelConfig& config);
 
     /// Rebuilds a fitted model from toJson(). Throws InputError naming the bad field.
     [[nodiscard]] static StateSpaceModel fromJson(const nlohmann::json& saved);

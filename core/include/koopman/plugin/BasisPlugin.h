@@ -16,7 +16,8 @@ class BasisPlugin {
 public:
     virtual ~BasisPlugin() = default;
 
-    /// N_h for p variables and these parameters ({"degree", "seed", "sigma", …}), computed
+    /// N_h for p variables and these parameters (ModelConfig::basisArguments(): {"degree",
+    /// "seed", "sigma", …}), computed
     /// without building anything (saturating, see dims::).
     [[nodiscard]] virtual std::uint64_t basisDimension(int p, const nlohmann::json& params) const = 0;
     /// True when ψ leaves the degree-one functions out (monomial, hermite): N = N_h + 1.

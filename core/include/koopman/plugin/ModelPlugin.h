@@ -34,7 +34,7 @@ public:
                                                     std::uint64_t evaluatedSamples) const = 0;
 
     /// A model ready to fit. `basis` is null when !needsBasis(); the model builds its Basis
-    /// through it with basisVariables(...) variables and config.basisParams.
+    /// through it with basisVariables(...) variables and config.basisArguments().
     [[nodiscard]] virtual std::unique_ptr<Model> create(const ModelConfig& config,
                                                         const BasisPlugin* basis) const = 0;
     /// Rebuilds a fitted model from Model::toJson() (`basis` rebuilds its basis).

@@ -1,0 +1,115 @@
+#include "koopman/evaluation/FitGuard.h"
+
+#include "PreparedFit.h"
+
+#include "koopman/Error.h"
+#include "koopman/data/Part.h"
+#include "koopman/evaluation/MemoryBudget.h"
+#include "koopman/lifting/Dimensions.h"
+
+#include <cstdio>
+#include <optional>
+
+namespace koopman {
+
+namespace {
+
+std::string dimension(std::uint64_t v) {
+    return v == dims::saturated ? std::string("more than 1.8e19") : std::to_string(v);
+}
+
+/// The sizes behind a refusal, in the words of the `fit` JSON.
+std::string dimensionsText(const ModelDimensions& d) {
+    std::string text;
+    if (d.basisDim)
+        text += "basis_dim " + dimension(*d.basisDim) + ", ";
+    if (d.liftedDim)
+        text += "lifted_dim " + dimension(*d.liftedDim) + ", ";
+    text += "regressor_dim " + dimension(d.regressorDim);
+    return text;
+}
+
+std::string timeRefusal(const GuardVerdict& v, double maxSeconds) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "fit needs about %.3g floating-point operations, %.0f s at the nominal "
+                  "%.0f GFLOP/s, over the time limit of %.0f s",
+                  v.estimate.flops, v.seconds, kNominalFlopsPerSecond / 1e9, maxSeconds);
+    return std::string(text) + " (" + dimensionsText(v.dims) +
+           "); use a smaller degree or a sparser basis (sparse-fourier), or raise the time limit";
+}
+
+} // namespace
+
+FitSizes fitSizes(const Session& session, const FitRequest& request) {
+    FitSizes sizes;
+    sizes.inputs = session.inputCount();
+    sizes.outputs = session.outputCount();
+    const int d = request.config.delays;
+    std::uint64_t samples = 0;
+    for (const Index k : partLengths(session, PartRole::Train)) {
+        if (k > d + 1)
+            sizes.trainingPairs += static_cast<std::uint64_t>(k - d - 1);
+        samples += static_cast<std::uint64_t>(k);
+    }
+    for (const Index k : partLengths(session, PartRole::Test))
+        samples += static_cast<std::uint64_t>(k);
+    if (sizes.trainingPairs == 0)
+        throw InputError("session '" + session.name + "': no training part has more than " +
+                         std::to_string(d + 1) + " samples, so there is no snapshot pair for " +
+                         std::to_string(d) + " delays");
+    sizes.evaluatedSamples = samples * static_cast<std::uint64_t>(1 + request.horizon);
+    return sizes;
+}
+
+GuardVerdict assessFit(const FitSizes& sizes, const FitRequest& request,
+                       const PluginLookup& plugins, const MemoryBudget* budget) {
+    const detail::PreparedFit fit =
+        detail::prepareFit(request.config, sizes.inputs, sizes.outputs, plugins);
+    GuardVerdict v;
+    v.dims = fit.model->dimensions(fit.config, fit.basis);
+    v.estimate =
+        fit.model->estimate(fit.config, v.dims, sizes.trainingPairs, sizes.evaluatedSamples);
+    v.seconds = estimatedSeconds(v.estimate.flops);
+
+    // Memory: a shared budget when given (parallel sweep cells), else the request's own limit
+    // or what the machine has. A fit over the request's own limit is refused even when the
+    // shared budget is larger.
+    std::optional<MemoryBudget> own;
+    if (!budget) {
+        if (request.maxMemoryBytes > 0.0)
+            own.emplace(request.maxMemoryBytes, "the memory limit");
+        else
+            own.emplace(MemoryBudget::systemDefaultBytes(), "70% of MemAvailable");
+        budget = &*own;
+    }
+    v.availableBytes = budget->total();
+    const bool overRequestCap =
+        request.maxMemoryBytes > 0.0 && v.estimate.bytes > request.maxMemoryBytes;
+    if (!budget->canEverFit(v.estimate.bytes) || overRequestCap) {
+        v.decision = GuardDecision::RefusedMemory;
+        if (overRequestCap && budget->canEverFit(v.estimate.bytes)) {
+            v.availableBytes = request.maxMemoryBytes;
+            v.reason = MemoryBudget(request.maxMemoryBytes, "the memory limit")
+                           .refusalMessage(v.estimate, dimensionsText(v.dims));
+        } else {
+            v.reason = budget->refusalMessage(v.estimate, dimensionsText(v.dims));
+        }
+        return v;
+    }
+
+    // Time: a fit that fits in memory can still run for hours (the K x K form of a wide
+    // basis is an eigen-decomposition of a K x K matrix). Refuse it with the numbers.
+    if (request.maxSeconds > 0.0 && v.seconds > request.maxSeconds) {
+        v.decision = GuardDecision::RefusedTime;
+        v.reason = timeRefusal(v, request.maxSeconds);
+    }
+    return v;
+}
+
+GuardVerdict assessFit(const Session& session, const FitRequest& request,
+                       const PluginLookup& plugins, const MemoryBudget* budget) {
+    return assessFit(fitSizes(session, request), request, plugins, budget);
+}
+
+} // namespace koopman

@@ -4,6 +4,7 @@
 // fit uses them.
 #include "PluginFixture.h"
 
+#include "koopman/Error.h"
 #include "koopman/data/Part.h"
 #include "koopman/evaluation/FitGuard.h"
 #include "koopman/evaluation/MemoryBudget.h"

@@ -106,7 +106,7 @@ double nrmse(const Matrix& measured, const Matrix& predicted, Index first) {
 ModelConfig ssmConfig(int order = 0) {
     ModelConfig c;
     c.model = "ssm";
-    if (order > 0)
+    if (order != 0) // 0: by the singular-value gap, the default
         c.modelParams["order"] = order;
     c.delays = 1;
     return c;

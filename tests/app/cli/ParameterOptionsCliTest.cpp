@@ -157,7 +157,7 @@ private slots:
         const CliResult beyond = runCli(base + QStringList{option, number(*p.max + 1)});
         QCOMPARE(beyond.exitCode, 2);
         const QString line = beyond.err.trimmed();
-        QVERIFY2(line.startsWith(QStringLiteral("koopman-cli: ") + option + QLatin1Char(':')),
+        QVERIFY2(line.startsWith(QStringLiteral("koopman-cli fit: ") + option + QLatin1Char(':')),
                  qPrintable(line));
         QVERIFY2(line.contains(q(p.expectation())), qPrintable(line));
         QVERIFY2(line.contains(number(*p.max)), qPrintable(line));

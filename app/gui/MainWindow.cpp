@@ -17,6 +17,7 @@
 #include "registry/PluginRegistry.h"
 #include "report/ReportWriter.h"
 
+#include <QAction>
 #include <QApplication>
 #include <QDir>
 #include <QDockWidget>
@@ -191,12 +192,17 @@ void MainWindow::createMenus() {
     recentMenu_ = file->addMenu(tr("Recent"));
     refreshRecent();
     file->addSeparator();
-    file->addAction(tr("Open workspace…"), QKeySequence(tr("Ctrl+Shift+O")), this, &MainWindow::openWorkspace);
+    file->addAction(tr("Open workspace…"), QKeySequence(tr("Ctrl+Shift+O")), this,
+                    &MainWindow::chooseWorkspace);
     file->addAction(tr("Save workspace as…"), QKeySequence::SaveAs, this, &MainWindow::saveWorkspaceAs);
     file->addSeparator();
     file->addAction(tr("Quit"), QKeySequence::Quit, this, &QWidget::close);
     QMenu* run = menuBar()->addMenu(tr("&Run"));
-    run->addAction(tr("Fit"), QKeySequence(Qt::Key_F5), this, &MainWindow::runFit);
+    QAction* fit = run->addAction(tr("Fit"), QKeySequence(Qt::Key_F5), this, &MainWindow::runFit);
+    // F5 does what the Fit button does: nothing while the guard would refuse the setup.
+    connect(setup_, &ModelSetupPanel::refusalChanged, fit,
+            [fit](bool refused) { fit->setEnabled(!refused); });
+    fit->setEnabled(!setup_->wouldBeRefused());
     run->addAction(tr("Sweep"), QKeySequence(Qt::Key_F6), this, &MainWindow::runSweep);
     run->addAction(tr("Cancel"), QKeySequence(tr("Ctrl+.")), this, &MainWindow::cancelJob);
     QMenu* exp = menuBar()->addMenu(tr("&Export"));
@@ -208,7 +214,7 @@ void MainWindow::createMenus() {
 
 bool MainWindow::openPath(const QString& path) {
     if (path.endsWith(QStringLiteral(".kwworkspace")) || path.endsWith(QStringLiteral(".workspace.json"))) {
-        const QString error = workspace::open(*this, path);
+        const QString error = openWorkspace(path);
         if (!error.isEmpty())
             showError(error);
         else
@@ -219,6 +225,39 @@ bool MainWindow::openPath(const QString& path) {
     if (ok)
         addRecent(path);
     return ok;
+}
+
+QString MainWindow::saveWorkspace(const QString& path) {
+    return workspace::write(
+        {session_->state(), setup_->state(), results_->state(), plots_->state()}, path);
+}
+
+QString MainWindow::openWorkspace(const QString& path) {
+    WorkspaceState state;
+    if (QString error = workspace::read(path, state); !error.isEmpty())
+        return error;
+    // In this order: the session gives the setup its shape, the results need the session
+    // for their selection, the plots show the restored sweep.
+    QString error;
+    if (!state.session.is_null())
+        error = session_->setState(state.session);
+    if (error.isEmpty() && !state.setup.is_null())
+        error = setup_->setState(state.setup);
+    if (error.isEmpty() && !state.results.is_null()) {
+        error = results_->setState(state.results);
+        if (error.isEmpty() && results_->lastSweep())
+            plots_->showSweep(*results_->lastSweep());
+    }
+    if (error.isEmpty() && !state.plots.is_null())
+        error = plots_->setState(state.plots);
+    if (!error.isEmpty())
+        return QStringLiteral("%1: %2").arg(path, error);
+    showStatus(tr("Workspace %1 open").arg(QFileInfo(path).fileName()));
+    log_->info(tr("workspace %1 restored (%2 result rows; restored rows keep no model: fit again "
+                  "for traces)")
+                   .arg(path)
+                   .arg(results_->rowCount()));
+    return {};
 }
 
 void MainWindow::addRecent(const QString& path) {
@@ -386,15 +425,22 @@ void MainWindow::saveWorkspaceAs() {
                                                       tr("Workspace (*.kwworkspace)"));
     if (path.isEmpty())
         return;
-    const QString error = workspace::save(*this, path);
-    error.isEmpty() ? log_->info(tr("workspace saved to %1").arg(path)) : showError(error);
+    const QString error = saveWorkspace(path);
+    if (!error.isEmpty())
+        return showError(error);
+    addRecent(path);
+    log_->info(tr("workspace saved to %1").arg(path));
 }
 
-void MainWindow::openWorkspace() {
-    const QString path = QFileDialog::getOpenFileName(this, tr("Open workspace"), {},
-                                                      tr("Workspace (*.kwworkspace)"));
-    if (!path.isEmpty())
-        openPath(path);
+void MainWindow::chooseWorkspace() {
+    // Whatever file is chosen is read as a workspace: a session picked here by mistake is
+    // reported as "not a Koopman workspace", not as a bad session.
+    const QString path = QFileDialog::getOpenFileName(
+        this, tr("Open workspace"), {}, tr("Workspace (*.kwworkspace);;All files (*)"));
+    if (path.isEmpty())
+        return;
+    const QString error = openWorkspace(path);
+    error.isEmpty() ? addRecent(path) : showError(error);
 }
 
 } // namespace kw

@@ -43,6 +43,11 @@ public slots:
     QString exportEverything(const QString& folder);
     /// Saves a PNG of each panel into `folder` (for docs/user-guide.md); returns "" or an error.
     QString saveScreenshots(const QString& folder);
+    /// Writes every panel's state into a workspace file; returns "" or a message naming the file.
+    QString saveWorkspace(const QString& path);
+    /// Restores a workspace (session, roles and splits, setup, sweep grid, results, plot
+    /// selection) without refitting; returns "" or a message naming the file and the field.
+    QString openWorkspace(const QString& path);
 
 signals:
     void jobFinished();
@@ -59,7 +64,7 @@ private:
     void exportModel();
     void chooseExportEverything();
     void saveWorkspaceAs();
-    void openWorkspace();
+    void chooseWorkspace();
 
     PluginRegistry& registry_;
     SessionPanel* session_;

@@ -1,13 +1,8 @@
 #include "gui/Workspace.h"
 
-#include "gui/MainWindow.h"
-#include "gui/panels/ModelSetupPanel.h"
-#include "gui/panels/ResultsPanel.h"
-#include "gui/panels/SessionPanel.h"
 #include "koopman/data/SessionIo.h"
 
-#include <QFile>
-#include <QFileInfo>
+#include <QObject>
 
 #include <fstream>
 
@@ -15,66 +10,32 @@ namespace kw::workspace {
 
 namespace {
 
-std::optional<double> optionalNumber(const nlohmann::json& j, const char* key) {
-    return j.contains(key) && j[key].is_number() ? std::optional<double>(j[key].get<double>()) : std::nullopt;
+QString notAWorkspace(const QString& path, const QString& why) {
+    return QObject::tr("%1 is not a Koopman workspace (%2); open a .kwworkspace file saved by "
+                       "File ▸ Save workspace as…")
+        .arg(path, why);
 }
 
-koopman::FitStatus statusFrom(const std::string& s) {
-    if (s == "diverged")
-        return koopman::FitStatus::Diverged;
-    if (s == "refused")
-        return koopman::FitStatus::Refused;
-    if (s == "failed")
-        return koopman::FitStatus::Failed;
-    return koopman::FitStatus::Ok;
-}
-
-koopman::PartSetScore scoreFrom(const nlohmann::json& j) {
-    koopman::PartSetScore s;
-    if (!j.is_object())
-        return s;
-    s.status = statusFrom(j.value("status", std::string("ok")));
-    s.nrmse = optionalNumber(j, "nrmse");
-    s.samples = j.value("samples", 0);
+// Version 1 kept the session path and the fits' `fit --json` objects; its setup held only
+// the model, basis, degree and delays, so it is not restored.
+WorkspaceState fromVersion1(const nlohmann::json& doc) {
+    WorkspaceState s;
+    const std::string session = doc.value("session", std::string());
+    s.session = {{"path", session.empty() ? nlohmann::json(nullptr) : nlohmann::json(session)},
+                 {"runs", nlohmann::json::array()}};
+    nlohmann::json rows = nlohmann::json::array();
+    for (const nlohmann::json& fit : doc.value("fits", nlohmann::json::array()))
+        rows.push_back({{"fit", fit}});
+    s.results = {{"rows", rows}, {"sweep", nullptr}, {"selected", nullptr}, {"sort", nullptr}};
     return s;
-}
-
-// A results row restored from its `fit --json` object: numbers and status, no fitted model
-// (a refit brings the traces back).
-koopman::FitOutcome outcomeFrom(const nlohmann::json& j) {
-    koopman::FitOutcome o;
-    o.config.model = j.at("model").get<std::string>();
-    if (j.contains("basis") && j["basis"].is_string())
-        o.config.basis = j["basis"].get<std::string>();
-    if (j.contains("degree") && j["degree"].is_number())
-        o.config.basisParams["degree"] = j["degree"].get<int>();
-    o.config.delays = j.value("delays", 1);
-    if (j.contains("basis_dim") && j["basis_dim"].is_number())
-        o.dims.basisDim = j["basis_dim"].get<std::uint64_t>();
-    if (j.contains("lifted_dim") && j["lifted_dim"].is_number())
-        o.dims.liftedDim = j["lifted_dim"].get<std::uint64_t>();
-    o.train = scoreFrom(j.value("train", nlohmann::json()));
-    o.test = scoreFrom(j.value("test", nlohmann::json()));
-    o.status = statusFrom(j.value("status", std::string("ok")));
-    o.reason = j.value("reason", std::string());
-    o.fitSeconds = j.value("fit_seconds", 0.0);
-    return o;
 }
 
 } // namespace
 
-QString save(const MainWindow& window, const QString& path) {
-    nlohmann::json fits = nlohmann::json::array();
-    for (const ResultEntry& e : window.resultsPanel()->entries())
-        fits.push_back(e.outcome->toJson());
-    const koopman::FitRequest request = window.modelSetupPanel()->fitRequest();
-    nlohmann::json doc{{"format", "koopman-workspace"},
-                       {"version", 1},
-                       {"session", window.sessionPanel()->hasSession()
-                                       ? QFileInfo(window.sessionPanel()->sourcePath()).absoluteFilePath().toStdString()
-                                       : std::string()},
-                       {"setup", request.config.toJson()},
-                       {"fits", fits}};
+QString write(const WorkspaceState& state, const QString& path) {
+    const nlohmann::json doc{{"format", "koopman-workspace"}, {"version", kVersion},
+                             {"session", state.session},      {"setup", state.setup},
+                             {"results", state.results},      {"plots", state.plots}};
     try {
         koopman::writeFileAtomically(path.toStdString(), doc.dump(2) + "\n");
     } catch (const std::exception& e) {
@@ -83,39 +44,37 @@ QString save(const MainWindow& window, const QString& path) {
     return {};
 }
 
-QString open(MainWindow& window, const QString& path) {
+QString read(const QString& path, WorkspaceState& state) {
     nlohmann::json doc;
-    try {
+    {
         std::ifstream in(path.toStdString());
         if (!in)
             return QObject::tr("%1: cannot open").arg(path);
-        doc = nlohmann::json::parse(in);
-    } catch (const std::exception& e) {
-        return QObject::tr("%1: not JSON (%2)").arg(path, QString::fromStdString(e.what()));
+        doc = nlohmann::json::parse(in, nullptr, false);
     }
-    if (doc.value("format", std::string()) != "koopman-workspace")
-        return QObject::tr("%1: field 'format' is not \"koopman-workspace\"").arg(path);
-    if (doc.value("version", 0) != 1)
-        return QObject::tr("%1: field 'version' must be 1").arg(path);
-    const std::string session = doc.value("session", std::string());
-    if (!session.empty() && !window.sessionPanel()->openPath(QString::fromStdString(session)))
-        return QObject::tr("%1: field 'session': cannot open %2").arg(path, QString::fromStdString(session));
-    try {
-        const nlohmann::json setup = doc.value("setup", nlohmann::json::object());
-        if (setup.contains("model"))
-            window.modelSetupPanel()->setModel(QString::fromStdString(setup["model"].get<std::string>()));
-        if (setup.contains("basis"))
-            window.modelSetupPanel()->setBasis(QString::fromStdString(setup["basis"].get<std::string>()));
-        if (setup.contains("basis_params") && setup["basis_params"].contains("degree"))
-            window.modelSetupPanel()->setDegree(setup["basis_params"]["degree"].get<int>());
-        if (setup.contains("delays"))
-            window.modelSetupPanel()->setDelays(setup["delays"].get<int>());
-        window.resultsPanel()->clear();
-        for (const nlohmann::json& fit : doc.value("fits", nlohmann::json::array()))
-            window.resultsPanel()->addFit(std::make_shared<const koopman::FitOutcome>(outcomeFrom(fit)));
-    } catch (const std::exception& e) {
-        return QObject::tr("%1: field 'fits' or 'setup': %2").arg(path, QString::fromStdString(e.what()));
+    if (doc.is_discarded())
+        return notAWorkspace(path, QObject::tr("it is not JSON"));
+    if (!doc.is_object() || !doc.contains("format") || !doc["format"].is_string())
+        return notAWorkspace(path, QObject::tr("it has no \"format\" field"));
+    const std::string format = doc["format"].get<std::string>();
+    if (format != "koopman-workspace")
+        return notAWorkspace(
+            path, QObject::tr("its format is \"%1\"").arg(QString::fromStdString(format)));
+    const int version = doc.value("version", 0);
+    if (version == 1) {
+        state = fromVersion1(doc);
+        return {};
     }
+    if (version != kVersion)
+        return QObject::tr(
+                   "%1: field 'version': %2 is not a version this workbench reads (1 or %3)")
+            .arg(path)
+            .arg(QString::fromStdString(doc.value("version", nlohmann::json()).dump()))
+            .arg(kVersion);
+    for (const char* part : {"session", "setup", "results", "plots"})
+        if (!doc.contains(part))
+            return QObject::tr("%1: field '%2' is missing").arg(path, QLatin1String(part));
+    state = WorkspaceState{doc["session"], doc["setup"], doc["results"], doc["plots"]};
     return {};
 }
 

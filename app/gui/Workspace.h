@@ -4,17 +4,31 @@
 
 namespace kw {
 
-class MainWindow;
+/// @brief A saved workspace: what each panel says of itself (its state() JSON), kept as it
+/// came. Workspace only reads and writes the file; the panels know their own fields.
+/// Format "koopman-workspace", version 2:
+/// `{"format", "version", "session", "setup", "results", "plots"}`.
+struct WorkspaceState {
+    nlohmann::json
+        session; ///< SessionPanel::state(): path, CSV columns, every run's role and split
+    nlohmann::json
+        setup; ///< ModelSetupPanel::state(): model, basis, their parameters, the sweep grid
+    nlohmann::json
+        results; ///< ResultsPanel::state(): rows, the sweep's results.json, selection, sort
+    nlohmann::json plots; ///< PlotsPanel::state(): tab, trace role, residual
+};
 
-/// @brief A saved workspace: the session opened, the model setup, and every fit with its
-/// results (as `fit --json` objects). Format "koopman-workspace", version 1.
 namespace workspace {
 
-/// Writes the window's state; returns an empty string or a message naming the file.
-[[nodiscard]] QString save(const MainWindow& window, const QString& path);
-/// Reads a workspace and restores it into the window (opens the session, the setup and the
-/// results rows); returns an empty string or a message naming the file and the field.
-[[nodiscard]] QString open(MainWindow& window, const QString& path);
+constexpr int kVersion = 2;
+
+/// Writes the state; returns "" or a message naming the file.
+[[nodiscard]] QString write(const WorkspaceState& state, const QString& path);
+/// Reads a workspace into `state`; returns "" or a one-line message naming the file. A file
+/// that is no workspace (a session.json, a CSV, …) is reported as such. A version 1 file
+/// comes back with its session path and results rows; its setup and plots stay null (a
+/// null part is left as it is).
+[[nodiscard]] QString read(const QString& path, WorkspaceState& state);
 
 } // namespace workspace
 } // namespace kw

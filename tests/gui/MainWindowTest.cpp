@@ -3,7 +3,6 @@
 // workspace, and see a broken plugin in the Log panel.
 #include "gui/MainWindow.h"
 #include "gui/ResultsExport.h"
-#include "gui/Workspace.h"
 #include "gui/panels/LogPanel.h"
 #include "gui/panels/ModelSetupPanel.h"
 #include "gui/panels/PlotsPanel.h"
@@ -265,22 +264,19 @@ private slots:
     }
 
     void workspaceRoundTrip() {
+        // Every field is covered by WorkspaceTest; here: the window's own results survive.
         QTemporaryDir dir;
         const QString path = dir.filePath("study.kwworkspace");
-        QCOMPARE(kw::workspace::save(*window_, path), QString());
+        QCOMPARE(window_->saveWorkspace(path), QString());
         const int rows = window_->resultsPanel()->rowCount();
         kw::MainWindow other(*registry_);
-        QCOMPARE(kw::workspace::open(other, path), QString());
+        QCOMPARE(other.openWorkspace(path), QString());
         QCOMPARE(other.resultsPanel()->rowCount(), rows);
         QCOMPARE(other.sessionPanel()->session().runs.size(), std::size_t(2));
         for (int r = 0; r < rows; ++r)
-            QCOMPARE(other.resultsPanel()->model()->item(r, kw::ResultsPanel::Prediction)->text(),
-                     window_->resultsPanel()->model()->item(r, kw::ResultsPanel::Prediction)->text());
-        QFile bad(dir.filePath("bad.kwworkspace"));
-        QVERIFY(bad.open(QIODevice::WriteOnly));
-        bad.write("{\"format\": \"something\"}");
-        bad.close();
-        QVERIFY(kw::workspace::open(other, bad.fileName()).contains(QStringLiteral("format")));
+            QCOMPARE(
+                other.resultsPanel()->model()->item(r, kw::ResultsPanel::Prediction)->text(),
+                window_->resultsPanel()->model()->item(r, kw::ResultsPanel::Prediction)->text());
     }
 
     void recentFilesAndLayoutAreRemembered() {

@@ -1,29 +1,20 @@
 #include "gui/panels/ModelSetupPanel.h"
 
-#include "gui/panels/ParameterWidgets.h"
+#include "gui/panels/ParameterForm.h"
+#include "gui/panels/SweepGridBox.h"
 #include "koopman/evaluation/MemoryBudget.h"
 #include "registry/PluginRegistry.h"
 
-#include <QCheckBox>
 #include <QComboBox>
-#include <QDoubleSpinBox>
 #include <QFormLayout>
-#include <QGroupBox>
-#include <QHBoxLayout>
 #include <QLabel>
-#include <QLineEdit>
+#include <QLocale>
 #include <QPushButton>
-#include <QSpinBox>
 #include <QVBoxLayout>
 
 namespace kw {
 
 namespace {
-
-// Parameters every fit has; the panel shows them once, not per plugin.
-bool isCommonParameter(const std::string& name) {
-    return name == "degree" || name == "delays" || name == "ridge" || name == "rollout";
-}
 
 QString dimText(const std::optional<std::uint64_t>& v) {
     if (!v)
@@ -36,93 +27,78 @@ QString dimText(const std::optional<std::uint64_t>& v) {
     return locale.toString(qulonglong(*v));
 }
 
+QString knownIds(const PluginRegistry& registry, const std::string& kind) {
+    return QString::fromStdString(registry.knownIds(kind));
+}
+
+// "int, 1 … 12", "enum: lifted, relifted": what the schema allows, for error messages.
+QString schemaText(const koopman::PluginParameter& p) {
+    QString text = QString::fromStdString(p.type);
+    if (p.min || p.max)
+        text += QStringLiteral(", %1 … %2")
+                    .arg(p.min ? QString::number(*p.min) : QStringLiteral("−∞"),
+                         p.max ? QString::number(*p.max) : QStringLiteral("∞"));
+    QStringList choices;
+    for (const std::string& c : p.choices)
+        choices << QString::fromStdString(c);
+    if (!choices.isEmpty())
+        text += QStringLiteral(": ") + choices.join(QStringLiteral(", "));
+    return text;
+}
+
 } // namespace
 
 ModelSetupPanel::ModelSetupPanel(const PluginRegistry& registry, QWidget* parent)
-    : QWidget(parent), registry_(registry), basis_(new QComboBox(this)), model_(new QComboBox(this)),
-      degree_(new QSpinBox(this)), delays_(new QSpinBox(this)), ridge_(new QDoubleSpinBox(this)),
-      rollout_(new QComboBox(this)), extraForm_(new QFormLayout), sweepBases_(new QLineEdit(this)),
-      sweepModels_(new QLineEdit(this)), sweepFrom_(new QSpinBox(this)), sweepTo_(new QSpinBox(this)),
-      baseline_(new QCheckBox(tr("SSM baseline"), this)) {
-    basis_->setObjectName(QStringLiteral("basisCombo"));
+    : QWidget(parent), registry_(registry), model_(new QComboBox(this)),
+      basis_(new QComboBox(this)), modelForm_(new ParameterForm(this)),
+      basisForm_(new ParameterForm(this)), sweep_(new SweepGridBox(registry, this)),
+      fit_(new QPushButton(tr("Fit"), this)) {
     model_->setObjectName(QStringLiteral("modelCombo"));
-    degree_->setObjectName(QStringLiteral("degreeSpin"));
-    delays_->setObjectName(QStringLiteral("delaysSpin"));
-    for (const PluginEntry* e : registry_.entries("basis"))
-        basis_->addItem(QString::fromStdString(e->metadata.name), QString::fromStdString(e->metadata.id));
+    basis_->setObjectName(QStringLiteral("basisCombo"));
+    modelForm_->setObjectName(QStringLiteral("modelParameters"));
+    basisForm_->setObjectName(QStringLiteral("basisParameters"));
     for (const PluginEntry* e : registry_.entries("model"))
-        model_->addItem(QString::fromStdString(e->metadata.name), QString::fromStdString(e->metadata.id));
-    degree_->setRange(1, 12);
-    degree_->setValue(2);
-    delays_->setRange(0, 10);
-    delays_->setValue(1);
-    ridge_->setRange(0.0, 1e6);
-    ridge_->setDecimals(6);
-    rollout_->addItems({QStringLiteral("lifted"), QStringLiteral("relifted")});
+        model_->addItem(QString::fromStdString(e->metadata.name),
+                        QString::fromStdString(e->metadata.id));
+    for (const PluginEntry* e : registry_.entries("basis"))
+        basis_->addItem(QString::fromStdString(e->metadata.name),
+                        QString::fromStdString(e->metadata.id));
 
     auto* form = new QFormLayout;
     form->addRow(tr("Model"), model_);
+    form->addRow(modelForm_);
     form->addRow(tr("Basis"), basis_);
-    form->addRow(tr("Degree ρ"), degree_);
-    form->addRow(tr("Delays d"), delays_);
-    form->addRow(tr("Ridge λ"), ridge_);
-    form->addRow(tr("Rollout"), rollout_);
+    form->addRow(basisForm_);
     auto* dims = new QFormLayout;
-    for (const auto& [key, title] : {std::pair{"basisDim", tr("Basis dimension N_h")},
-                                     std::pair{"liftedDim", tr("Lifted dimension N")},
-                                     std::pair{"regressorDim", tr("Regressor columns")},
-                                     std::pair{"memory", tr("Memory estimate")},
-                                     std::pair{"guard", tr("Guard")}}) {
+    for (const auto& [key, title] :
+         {std::pair{"basisDim", tr("Basis dimension N_h")},
+          std::pair{"liftedDim", tr("Lifted dimension N")},
+          std::pair{"regressorDim", tr("Regressor columns")},
+          std::pair{"memory", tr("Memory estimate")}, std::pair{"guard", tr("Guard")}}) {
         auto* label = new QLabel(QStringLiteral("—"), this);
         label->setObjectName(QString::fromLatin1(key) + QStringLiteral("Label"));
         label->setTextInteractionFlags(Qt::TextSelectableByMouse);
         labels_[QString::fromLatin1(key)] = label;
         dims->addRow(title, label);
     }
-    auto* fit = new QPushButton(tr("Fit"), this);
-    fit->setObjectName(QStringLiteral("fitButton"));
-    fit->setToolTip(tr("Fit this model (F5)"));
-
-    sweepBases_->setText(QStringLiteral("monomial,hermite,gaussian,fourier,sparse-fourier"));
-    sweepModels_->setText(QStringLiteral("linear,bilinear,nonlinear"));
-    sweepFrom_->setRange(1, 12);
-    sweepTo_->setRange(1, 12);
-    sweepTo_->setValue(2);
-    baseline_->setChecked(true);
-    auto* sweepForm = new QFormLayout;
-    sweepForm->addRow(tr("Bases"), sweepBases_);
-    sweepForm->addRow(tr("Models"), sweepModels_);
-    auto* range = new QHBoxLayout;
-    range->addWidget(sweepFrom_);
-    range->addWidget(new QLabel(QStringLiteral("–"), this));
-    range->addWidget(sweepTo_);
-    sweepForm->addRow(tr("Degrees"), range);
-    sweepForm->addRow(QString(), baseline_);
-    auto* sweep = new QPushButton(tr("Sweep"), this);
-    sweep->setObjectName(QStringLiteral("sweepButton"));
-    sweep->setToolTip(tr("Run Algorithm 1 over every combination (F6)"));
-    auto* sweepBox = new QGroupBox(tr("Sweep (Algorithm 1)"), this);
-    auto* sweepLayout = new QVBoxLayout(sweepBox);
-    sweepLayout->addLayout(sweepForm);
-    sweepLayout->addWidget(sweep);
+    fit_->setObjectName(QStringLiteral("fitButton"));
+    fit_->setToolTip(tr("Fit this model (F5)"));
 
     auto* layout = new QVBoxLayout(this);
     layout->addLayout(form);
-    layout->addLayout(extraForm_);
     layout->addLayout(dims);
-    layout->addWidget(fit);
-    layout->addWidget(sweepBox);
+    layout->addWidget(fit_);
+    layout->addWidget(sweep_);
     layout->addStretch(1);
 
-    connect(fit, &QPushButton::clicked, this, &ModelSetupPanel::fitRequested);
-    connect(sweep, &QPushButton::clicked, this, &ModelSetupPanel::sweepRequested);
-    connect(model_, &QComboBox::currentIndexChanged, this, [this] { rebuildParameters(); });
-    connect(basis_, &QComboBox::currentIndexChanged, this, [this] { rebuildParameters(); });
-    connect(degree_, &QSpinBox::valueChanged, this, &ModelSetupPanel::updateEstimate);
-    connect(delays_, &QSpinBox::valueChanged, this, &ModelSetupPanel::updateEstimate);
-    setModel(QStringLiteral("nonlinear"));
-    setBasis(QStringLiteral("monomial"));
-    rebuildParameters();
+    connect(fit_, &QPushButton::clicked, this, &ModelSetupPanel::fitRequested);
+    connect(sweep_, &SweepGridBox::sweepRequested, this, &ModelSetupPanel::sweepRequested);
+    connect(model_, &QComboBox::currentIndexChanged, this, [this] { rebuildModelParameters(); });
+    connect(basis_, &QComboBox::currentIndexChanged, this, [this] { rebuildBasisParameters(); });
+    connect(modelForm_, &ParameterForm::changed, this, &ModelSetupPanel::updateEstimate);
+    connect(basisForm_, &ParameterForm::changed, this, &ModelSetupPanel::updateEstimate);
+    rebuildModelParameters();
+    rebuildBasisParameters();
 }
 
 void ModelSetupPanel::setSessionShape(int outputs, int inputs, std::uint64_t trainingSamples,
@@ -146,13 +122,23 @@ void ModelSetupPanel::setModel(const QString& id) {
         model_->setCurrentIndex(i);
 }
 
-void ModelSetupPanel::setDegree(int degree) { degree_->setValue(degree); }
-void ModelSetupPanel::setDelays(int delays) { delays_->setValue(delays); }
-void ModelSetupPanel::setSweepBases(const QStringList& ids) { sweepBases_->setText(ids.join(',')); }
-void ModelSetupPanel::setSweepModels(const QStringList& ids) { sweepModels_->setText(ids.join(',')); }
+void ModelSetupPanel::setDegree(int degree) {
+    basisForm_->setValues({{"degree", degree}});
+}
+void ModelSetupPanel::setDelays(int delays) {
+    modelForm_->setValues({{"delays", delays}});
+}
+void ModelSetupPanel::setSweepBases(const QStringList& ids) {
+    sweep_->setBases(ids);
+}
+void ModelSetupPanel::setSweepModels(const QStringList& ids) {
+    sweep_->setModels(ids);
+}
 void ModelSetupPanel::setSweepDegrees(int from, int to) {
-    sweepFrom_->setValue(from);
-    sweepTo_->setValue(to);
+    sweep_->setDegrees(from, to);
+}
+void ModelSetupPanel::setSweepDelays(int from, int to) {
+    sweep_->setDelays(from, to);
 }
 
 QString ModelSetupPanel::labelText(const QString& name) const {
@@ -160,40 +146,22 @@ QString ModelSetupPanel::labelText(const QString& name) const {
     return it == labels_.end() ? QString() : it->second->text();
 }
 
-void ModelSetupPanel::rebuildParameters() {
-    // The plugin's own parameters (Gaussian σ and seed, the SSM order, …), from its metadata.
-    while (extraForm_->rowCount() > 0)
-        extraForm_->removeRow(0);
-    extra_.clear();
-    const std::string modelId = model_->currentData().toString().toStdString();
-    const PluginEntry* model = registry_.entry("model", modelId);
+void ModelSetupPanel::rebuildModelParameters() {
+    const PluginEntry* model =
+        registry_.entry("model", model_->currentData().toString().toStdString());
+    modelForm_->setParameters(model ? model->metadata.parameters
+                                    : std::vector<koopman::PluginParameter>{});
+    // A model without a lifting (the SSM) has no basis to choose.
     const bool needsBasis = model && model->model->needsBasis();
     basis_->setEnabled(needsBasis);
-    degree_->setEnabled(needsBasis);
-    rollout_->setEnabled(modelId == "linear" || modelId == "bilinear");
-    std::vector<const PluginEntry*> owners{model};
-    if (needsBasis)
-        owners.push_back(registry_.entry("basis", basis_->currentData().toString().toStdString()));
-    for (const PluginEntry* owner : owners) {
-        if (!owner)
-            continue;
-        for (const koopman::PluginParameter& p : owner->metadata.parameters) {
-            if (isCommonParameter(p.name) || extra_.count(p.name))
-                continue;
-            QWidget* w = makeParameterWidget(p, this);
-            connectParameterWidget(w, this, [this] { updateEstimate(); });
-            extra_[p.name] = w;
-            extraForm_->addRow(QString::fromStdString(p.name), w);
-        }
-    }
-    updateEstimate();
+    basisForm_->setEnabled(needsBasis);
 }
 
-nlohmann::json ModelSetupPanel::pluginParameters() const {
-    nlohmann::json params = nlohmann::json::object();
-    for (const auto& [name, widget] : extra_)
-        params[name] = parameterWidgetValue(widget);
-    return params;
+void ModelSetupPanel::rebuildBasisParameters() {
+    const PluginEntry* basis =
+        registry_.entry("basis", basis_->currentData().toString().toStdString());
+    basisForm_->setParameters(basis ? basis->metadata.parameters
+                                    : std::vector<koopman::PluginParameter>{});
 }
 
 koopman::FitRequest ModelSetupPanel::fitRequest() const {
@@ -201,44 +169,96 @@ koopman::FitRequest ModelSetupPanel::fitRequest() const {
     koopman::ModelConfig& c = request.config;
     c.model = model_->currentData().toString().toStdString();
     const PluginEntry* model = registry_.entry("model", c.model);
-    const nlohmann::json extra = pluginParameters();
     if (model && model->model->needsBasis()) {
         c.basis = basis_->currentData().toString().toStdString();
-        c.basisParams = extra;
-        c.basisParams.erase("order");
-        c.basisParams["degree"] = degree_->value();
+        c.basisParams = basisForm_->values();
     }
-    if (extra.contains("order") && extra["order"].is_number())
-        c.order = extra["order"].get<int>();
-    c.delays = delays_->value();
-    c.ridge = ridge_->value();
-    c.rollout = koopman::rolloutFromString(rollout_->currentText().toStdString());
+    // ModelConfig holds the model's parameters as fields of its own.
+    const nlohmann::json params = modelForm_->values();
+    c.delays = params.value("delays", c.delays);
+    c.ridge = params.value("ridge", c.ridge);
+    c.rollout = koopman::rolloutFromString(
+        params.value("rollout", std::string(koopman::toString(c.rollout))));
+    c.order = params.value("order", c.order);
     c.outputs = outputs_;
     c.inputs = inputs_;
     return request;
 }
 
 koopman::SweepRequest ModelSetupPanel::sweepRequest() const {
-    koopman::SweepRequest request;
-    for (const QString& b : sweepBases_->text().split(',', Qt::SkipEmptyParts))
-        request.bases.push_back(b.trimmed().toStdString());
-    for (const QString& m : sweepModels_->text().split(',', Qt::SkipEmptyParts))
-        request.models.push_back(m.trimmed().toStdString());
-    request.degreeFrom = std::min(sweepFrom_->value(), sweepTo_->value());
-    request.degreeTo = std::max(sweepFrom_->value(), sweepTo_->value());
-    request.delaysFrom = request.delaysTo = delays_->value();
-    request.ssmBaseline = baseline_->isChecked();
-    request.common = fitRequest().config;
-    return request;
+    return sweep_->request(fitRequest().config);
+}
+
+nlohmann::json ModelSetupPanel::state() const {
+    return {
+        {"model", model_->currentData().toString().toStdString()},
+        {"model_params", modelForm_->values()},
+        {"basis", basis_->currentData().toString().toStdString()},
+        {"basis_params", basisForm_->values()},
+        {"remembered",
+         {{"model_params", modelForm_->remembered()}, {"basis_params", basisForm_->remembered()}}},
+        {"sweep", sweep_->state()}};
+}
+
+QString ModelSetupPanel::setState(const nlohmann::json& s) {
+    if (!s.is_object())
+        return tr("setup: expected an object");
+    // Values set for other plugins' parameters (the SSM's order while a KLM is shown) come
+    // back when such a plugin is chosen; they are checked then, against its bounds.
+    const nlohmann::json remembered = s.value("remembered", nlohmann::json::object());
+    modelForm_->remember(remembered.value("model_params", nlohmann::json::object()));
+    basisForm_->remember(remembered.value("basis_params", nlohmann::json::object()));
+    for (const char* kind : {"model", "basis"}) {
+        if (!s.contains(kind) || !s[kind].is_string())
+            return tr("setup.%1: expected a plugin id").arg(QLatin1String(kind));
+        const std::string id = s[kind].get<std::string>();
+        if (!registry_.entry(kind, id))
+            return tr("setup.%1: no %1 plugin '%2' is loaded (known: %3)")
+                .arg(QLatin1String(kind), QString::fromStdString(id), knownIds(registry_, kind));
+        QComboBox* combo = std::string(kind) == "model" ? model_ : basis_;
+        combo->setCurrentIndex(combo->findData(QString::fromStdString(id)));
+    }
+    for (const auto& [key, form, owner] : {std::tuple{"model_params", modelForm_, "model"},
+                                           std::tuple{"basis_params", basisForm_, "basis"}}) {
+        if (!s.contains(key) || !s[key].is_object())
+            return tr("setup.%1: expected an object of parameter values").arg(QLatin1String(key));
+        const std::vector<std::string> rejected = form->setValues(s[key]);
+        if (!rejected.empty()) {
+            const std::string& id = rejected.front();
+            const koopman::PluginParameter* p = form->parameter(id);
+            return p ? tr("setup.%1.%2: %3 is not a valid value (%4 '%5': %6)")
+                           .arg(QLatin1String(key), QString::fromStdString(id),
+                                QString::fromStdString(s[key][id].dump()), QLatin1String(owner),
+                                QString::fromStdString(s[owner].get<std::string>()), schemaText(*p))
+                     : tr("setup.%1.%2: %4 '%3' has no such parameter")
+                           .arg(QLatin1String(key), QString::fromStdString(id),
+                                QString::fromStdString(s[owner].get<std::string>()),
+                                QLatin1String(owner));
+        }
+    }
+    if (!s.contains("sweep"))
+        return tr("setup.sweep: missing");
+    if (const QString e = sweep_->setState(s["sweep"]); !e.isEmpty())
+        return QStringLiteral("setup.") + e;
+    return {};
 }
 
 void ModelSetupPanel::updateEstimate() {
+    const bool wasRefused = refused_;
+    showEstimate();
+    fit_->setEnabled(!refused_);
+    if (refused_ != wasRefused)
+        emit refusalChanged(refused_);
+}
+
+void ModelSetupPanel::showEstimate() {
     const koopman::FitRequest request = fitRequest();
     const PluginEntry* model = registry_.entry("model", request.config.model);
     refused_ = false;
     if (!model) {
         for (auto& [key, label] : labels_)
             label->setText(QStringLiteral("—"));
+        refused_ = true;
         return;
     }
     const koopman::BasisPlugin* basis =
@@ -251,7 +271,8 @@ void ModelSetupPanel::updateEstimate() {
         const koopman::ResourceEstimate est =
             model->model->estimate(request.config, dims, trainingSamples_, evaluatedSamples_);
         labels_[QStringLiteral("memory")]->setText(
-            QStringLiteral("%1, %2 s").arg(QString::fromStdString(koopman::formatBytes(est.bytes)))
+            QStringLiteral("%1, %2 s")
+                .arg(QString::fromStdString(koopman::formatBytes(est.bytes)))
                 .arg(koopman::estimatedSeconds(est.flops), 0, 'g', 3));
         labels_[QStringLiteral("memory")]->setToolTip(QString::fromStdString(est.breakdown));
         // The same two guards runFit applies: memory against what the machine has, and the

@@ -6,22 +6,22 @@
 
 #include <map>
 
-class QCheckBox;
 class QComboBox;
-class QDoubleSpinBox;
-class QFormLayout;
 class QLabel;
-class QLineEdit;
-class QSpinBox;
+class QPushButton;
 
 namespace kw {
 
+class ParameterForm;
 class PluginRegistry;
+class SweepGridBox;
 
-/// @brief The Model setup dock: basis, model, degree, delays, ridge, rollout and each
-/// plugin's own parameters (widgets built from its JSON metadata). N_h, the lifted dimension
-/// and the memory estimate follow every edit, from the plugins' closed forms — nothing is
-/// lifted or fitted here — and a fit the memory guard would refuse is flagged before it runs.
+/// @brief The Model setup dock: the model and its parameters, the basis and its parameters
+/// (two namespaces, widgets built from each plugin's JSON metadata alone: bounds, defaults
+/// and which parameters exist), and the sweep grid. N_h, the lifted dimension and the memory
+/// estimate follow every edit, from the plugins' closed forms — nothing is lifted or fitted
+/// here — and a fit the guard would refuse is flagged, and the Fit button disabled, before
+/// it runs.
 class ModelSetupPanel : public QWidget {
     Q_OBJECT
 public:
@@ -29,47 +29,54 @@ public:
 
     /// The fit the widgets describe (inputs/outputs are filled by runFit from the session).
     [[nodiscard]] koopman::FitRequest fitRequest() const;
-    /// The sweep: the chosen bases and models over the degree range.
+    /// The sweep: the grid box's bases, models and ranges, with this setup's other parameters.
     [[nodiscard]] koopman::SweepRequest sweepRequest() const;
+
+    /// {"model", "basis", "model_params", "basis_params", "sweep"}: every value of the
+    /// dock, as a workspace saves it.
+    [[nodiscard]] nlohmann::json state() const;
+    /// Restores a state(); returns "" or a message naming the field ("setup.basis_params.degree:
+    /// …").
+    [[nodiscard]] QString setState(const nlohmann::json& state);
 
     /// Session shape for the dimension and memory labels: n, m and the training pairs.
     void setSessionShape(int outputs, int inputs, std::uint64_t trainingSamples,
                          std::uint64_t evaluatedSamples);
     void setBasis(const QString& id);
     void setModel(const QString& id);
+    /// The basis parameter "degree" and the model parameter "delays".
     void setDegree(int degree);
     void setDelays(int delays);
     void setSweepBases(const QStringList& ids);
     void setSweepModels(const QStringList& ids);
     void setSweepDegrees(int from, int to);
+    void setSweepDelays(int from, int to);
     /// The labels' text, for tests: "basisDim", "liftedDim", "regressorDim", "memory", "guard".
     [[nodiscard]] QString labelText(const QString& name) const;
     /// True when the guard would refuse the fit as set up.
     [[nodiscard]] bool wouldBeRefused() const { return refused_; }
+    [[nodiscard]] ParameterForm* modelParameters() const { return modelForm_; }
+    [[nodiscard]] ParameterForm* basisParameters() const { return basisForm_; }
 
 signals:
     void fitRequested();
     void sweepRequested();
+    /// The guard's verdict on the setup changed (the Fit button follows it).
+    void refusalChanged(bool wouldBeRefused);
 
 private:
-    void rebuildParameters();
+    void rebuildModelParameters();
+    void rebuildBasisParameters();
     void updateEstimate();
-    [[nodiscard]] nlohmann::json pluginParameters() const;
+    void showEstimate();
 
     const PluginRegistry& registry_;
-    QComboBox* basis_;
     QComboBox* model_;
-    QSpinBox* degree_;
-    QSpinBox* delays_;
-    QDoubleSpinBox* ridge_;
-    QComboBox* rollout_;
-    QFormLayout* extraForm_;
-    std::map<std::string, QWidget*> extra_; ///< plugin parameter name → its widget
-    QLineEdit* sweepBases_;
-    QLineEdit* sweepModels_;
-    QSpinBox* sweepFrom_;
-    QSpinBox* sweepTo_;
-    QCheckBox* baseline_;
+    QComboBox* basis_;
+    ParameterForm* modelForm_;
+    ParameterForm* basisForm_;
+    SweepGridBox* sweep_;
+    QPushButton* fit_;
     std::map<QString, QLabel*> labels_;
     int outputs_ = 1;
     int inputs_ = 1;

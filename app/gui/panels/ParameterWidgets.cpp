@@ -2,13 +2,44 @@
 
 #include <QCheckBox>
 #include <QComboBox>
-#include <QDoubleSpinBox>
 #include <QLineEdit>
+#include <QLocale>
 #include <QSpinBox>
 
+#include <cfloat>
+#include <cmath>
 #include <limits>
 
 namespace kw {
+
+NumberSpinBox::NumberSpinBox(QWidget* parent) : QDoubleSpinBox(parent) {
+    // QDoubleSpinBox rounds every value to `decimals`; the largest count keeps doubles as
+    // they are, and textFromValue decides what is shown.
+    setDecimals(DBL_MAX_10_EXP + DBL_DIG);
+    setStepType(QAbstractSpinBox::AdaptiveDecimalStepType);
+    setRange(-std::numeric_limits<double>::max(), std::numeric_limits<double>::max());
+}
+
+QString NumberSpinBox::textFromValue(double value) const {
+    return QString::number(value, 'g', QLocale::FloatingPointShortest);
+}
+
+double NumberSpinBox::valueFromText(const QString& text) const {
+    return text.trimmed().toDouble();
+}
+
+QValidator::State NumberSpinBox::validate(QString& text, int&) const {
+    const QString t = text.trimmed();
+    if (t.isEmpty() || t == QLatin1String("-") || t == QLatin1String("+") ||
+        t.endsWith(QLatin1Char('e'), Qt::CaseInsensitive) || t.endsWith(QLatin1String("e-")) ||
+        t.endsWith(QLatin1String("e+")))
+        return QValidator::Intermediate;
+    bool ok = false;
+    const double v = t.toDouble(&ok);
+    if (!ok || !std::isfinite(v))
+        return QValidator::Invalid;
+    return v >= minimum() && v <= maximum() ? QValidator::Acceptable : QValidator::Intermediate;
+}
 
 QWidget* makeParameterWidget(const koopman::PluginParameter& p, QWidget* parent) {
     const QString tip = QString::fromStdString(p.description);
@@ -20,9 +51,9 @@ QWidget* makeParameterWidget(const koopman::PluginParameter& p, QWidget* parent)
         s->setValue(p.defaultValue.is_number() ? p.defaultValue.get<int>() : 0);
         w = s;
     } else if (p.type == "double") {
-        auto* s = new QDoubleSpinBox(parent);
-        s->setDecimals(6);
-        s->setRange(p.min ? *p.min : -1e12, p.max ? *p.max : 1e12);
+        auto* s = new NumberSpinBox(parent);
+        s->setRange(p.min ? *p.min : -std::numeric_limits<double>::max(),
+                    p.max ? *p.max : std::numeric_limits<double>::max());
         s->setValue(p.defaultValue.is_number() ? p.defaultValue.get<double>() : 0.0);
         w = s;
     } else if (p.type == "bool") {
@@ -52,13 +83,16 @@ void connectParameterWidget(QWidget* widget, QObject* context, std::function<voi
     if (auto* s = qobject_cast<QSpinBox*>(widget))
         QObject::connect(s, &QSpinBox::valueChanged, context, [changed](int) { changed(); });
     else if (auto* d = qobject_cast<QDoubleSpinBox*>(widget))
-        QObject::connect(d, &QDoubleSpinBox::valueChanged, context, [changed](double) { changed(); });
+        QObject::connect(d, &QDoubleSpinBox::valueChanged, context,
+                         [changed](double) { changed(); });
     else if (auto* c = qobject_cast<QCheckBox*>(widget))
         QObject::connect(c, &QCheckBox::toggled, context, [changed](bool) { changed(); });
     else if (auto* b = qobject_cast<QComboBox*>(widget))
-        QObject::connect(b, &QComboBox::currentIndexChanged, context, [changed](int) { changed(); });
+        QObject::connect(b, &QComboBox::currentIndexChanged, context,
+                         [changed](int) { changed(); });
     else if (auto* e = qobject_cast<QLineEdit*>(widget))
-        QObject::connect(e, &QLineEdit::textChanged, context, [changed](const QString&) { changed(); });
+        QObject::connect(e, &QLineEdit::textChanged, context,
+                         [changed](const QString&) { changed(); });
 }
 
 nlohmann::json parameterWidgetValue(const QWidget* widget) {
@@ -73,6 +107,37 @@ nlohmann::json parameterWidgetValue(const QWidget* widget) {
     if (const auto* e = qobject_cast<const QLineEdit*>(widget))
         return e->text().toStdString();
     return nullptr;
+}
+
+bool setParameterWidgetValue(QWidget* widget, const nlohmann::json& value) {
+    if (auto* s = qobject_cast<QSpinBox*>(widget)) {
+        if (!value.is_number_integer() || value.get<double>() < s->minimum() ||
+            value.get<double>() > s->maximum())
+            return false;
+        s->setValue(value.get<int>());
+    } else if (auto* d = qobject_cast<QDoubleSpinBox*>(widget)) {
+        if (!value.is_number() || value.get<double>() < d->minimum() ||
+            value.get<double>() > d->maximum())
+            return false;
+        d->setValue(value.get<double>());
+    } else if (auto* c = qobject_cast<QCheckBox*>(widget)) {
+        if (!value.is_boolean())
+            return false;
+        c->setChecked(value.get<bool>());
+    } else if (auto* b = qobject_cast<QComboBox*>(widget)) {
+        const int i =
+            value.is_string() ? b->findText(QString::fromStdString(value.get<std::string>())) : -1;
+        if (i < 0)
+            return false;
+        b->setCurrentIndex(i);
+    } else if (auto* e = qobject_cast<QLineEdit*>(widget)) {
+        if (!value.is_string())
+            return false;
+        e->setText(QString::fromStdString(value.get<std::string>()));
+    } else {
+        return false;
+    }
+    return true;
 }
 
 } // namespace kw

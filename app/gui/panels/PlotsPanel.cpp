@@ -218,3 +218,30 @@ void PlotsPanel::showSweep(const koopman::SweepResult& result) {
 }
 
 } // namespace kw
+
+namespace kw {
+
+nlohmann::json PlotsPanel::state() const {
+    return {{"tab", tabs_->currentIndex()},
+            {"traces", traceRole() == koopman::PartRole::Train ? "modeling" : "prediction"},
+            {"residual", residual_->isChecked()}};
+}
+
+QString PlotsPanel::setState(const nlohmann::json& s) {
+    if (!s.is_object())
+        return tr("plots: expected an object");
+    const nlohmann::json tab = s.value("tab", nlohmann::json());
+    if (!tab.is_number_integer() || tab.get<int>() < 0 || tab.get<int>() >= tabs_->count())
+        return tr("plots.tab: expected 0 … %1").arg(tabs_->count() - 1);
+    const std::string traces = s.value("traces", std::string());
+    if (traces != "modeling" && traces != "prediction")
+        return tr("plots.traces: expected \"modeling\" or \"prediction\"");
+    if (!s.contains("residual") || !s["residual"].is_boolean())
+        return tr("plots.residual: expected true or false");
+    tabs_->setCurrentIndex(tab.get<int>());
+    setTraceRole(traces == "modeling" ? koopman::PartRole::Train : koopman::PartRole::Test);
+    residual_->setChecked(s["residual"].get<bool>());
+    return {};
+}
+
+} // namespace kw

@@ -43,6 +43,12 @@ public:
     /// Redraws the sweep figures.
     void showSweep(const koopman::SweepResult& result);
 
+    /// What the panel shows, as a workspace saves it: {"tab": index, "traces": "prediction"
+    /// or "modeling", "residual": bool}.
+    [[nodiscard]] nlohmann::json state() const;
+    /// Restores a state(); returns "" or a message naming the field.
+    [[nodiscard]] QString setState(const nlohmann::json& state);
+
     [[nodiscard]] QCustomPlot* tracePlot() const { return traces_; }
     [[nodiscard]] QCustomPlot* modelingBars() const { return modelingBars_; }
     [[nodiscard]] QCustomPlot* predictionBars() const { return predictionBars_; }

@@ -1,5 +1,6 @@
 #include "gui/panels/ResultsPanel.h"
 
+#include "gui/ResultsJson.h"
 #include "report/SweepTables.h"
 
 #include <QHeaderView>
@@ -200,6 +201,92 @@ const ResultEntry* ResultsPanel::selected() const {
 void ResultsPanel::selectRow(int modelRow) {
     const QModelIndex index = proxy_->mapFromSource(model_->index(modelRow, 0));
     view_->selectRow(index.row());
+}
+
+} // namespace kw
+
+namespace kw {
+
+nlohmann::json ResultsPanel::state() const {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const ResultEntry& e : entries_) {
+        if (e.cell && e.sweep)
+            rows.push_back({{"cell", e.cell - e.sweep->cells.data()}});
+        else
+            rows.push_back({{"fit", e.outcome->toJson()}, {"config", e.outcome->config.toJson()}});
+    }
+    const QModelIndexList selected = view_->selectionModel()->selectedRows();
+    const int sortColumn = view_->horizontalHeader()->sortIndicatorSection();
+    return {{"rows", std::move(rows)},
+            {"sweep", sweep_ ? sweep_->toJson() : nlohmann::json(nullptr)},
+            {"selected", selected.isEmpty()
+                             ? nlohmann::json(nullptr)
+                             : nlohmann::json(proxy_->mapToSource(selected.first()).row())},
+            {"sort",
+             sortColumn >= 0 && sortColumn < ColumnCount
+                 ? nlohmann::json{{"column", sortColumn},
+                                  {"descending", view_->horizontalHeader()->sortIndicatorOrder() ==
+                                                     Qt::DescendingOrder}}
+                 : nlohmann::json(nullptr)}};
+}
+
+QString ResultsPanel::setState(const nlohmann::json& s) {
+    if (!s.is_object() || !s.contains("rows") || !s["rows"].is_array())
+        return tr("results.rows: expected an array");
+    std::shared_ptr<const koopman::SweepResult> sweep;
+    std::vector<ResultEntry> restored;
+    try {
+        if (s.contains("sweep") && !s["sweep"].is_null())
+            sweep = std::make_shared<const koopman::SweepResult>(sweepResultFromJson(s["sweep"]));
+        const nlohmann::json& rows = s["rows"];
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+            const nlohmann::json& row = rows[i];
+            const QString where = QStringLiteral("results.rows[%1]").arg(i);
+            ResultEntry e;
+            if (row.contains("cell")) {
+                const nlohmann::json& c = row["cell"];
+                if (!sweep || !c.is_number_unsigned() ||
+                    c.get<std::size_t>() >= sweep->cells.size())
+                    return tr("%1.cell: no such cell in results.sweep").arg(where);
+                e.sweep = sweep;
+                e.cell = &sweep->cells[c.get<std::size_t>()];
+                e.outcome = std::shared_ptr<const koopman::FitOutcome>(sweep, &e.cell->outcome);
+                if (!e.cell->baseline)
+                    e.improvement = sweep->improvementOf(*e.cell);
+            } else if (row.contains("fit")) {
+                koopman::FitOutcome o = fitOutcomeFromJson(row["fit"]);
+                if (row.contains("config"))
+                    o.config = modelConfigFromJson(row["config"]);
+                e.outcome = std::make_shared<const koopman::FitOutcome>(std::move(o));
+            } else {
+                return tr("%1: expected \"fit\" or \"cell\"").arg(where);
+            }
+            restored.push_back(std::move(e));
+        }
+    } catch (const std::exception& e) {
+        return QStringLiteral("results.") + QString::fromStdString(e.what());
+    }
+    view_->setSortingEnabled(false); // rows go in in their saved order, then the sort is applied
+    clear();
+    sweep_ = sweep;
+    for (const ResultEntry& e : restored)
+        appendRow(e);
+    refreshSingleFitImprovements();
+    view_->resizeColumnsToContents();
+    const nlohmann::json sort = s.value("sort", nlohmann::json());
+    if (sort.is_object() && sort.value("column", -1) >= 0 && sort.value("column", -1) < ColumnCount)
+        view_->horizontalHeader()->setSortIndicator(
+            sort["column"].get<int>(),
+            sort.value("descending", false) ? Qt::DescendingOrder : Qt::AscendingOrder);
+    else
+        view_->horizontalHeader()->setSortIndicator(-1, Qt::AscendingOrder);
+    view_->setSortingEnabled(true);
+    const nlohmann::json selected = s.value("selected", nlohmann::json());
+    if (selected.is_number_unsigned() && selected.get<std::size_t>() < entries_.size())
+        selectRow(selected.get<int>());
+    else
+        view_->clearSelection();
+    return {};
 }
 
 } // namespace kw

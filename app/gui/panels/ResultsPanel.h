@@ -51,6 +51,14 @@ public:
     /// false when no cell of the last sweep validated.
     bool selectBestSweepCell();
 
+    /// The table as a workspace saves it: {"rows": [{"fit": fit --json, "config": …} or
+    /// {"cell": i}, …], "sweep": the sweep's results.json or null, "selected": the selected
+    /// row or null, "sort": {"column", "descending"} or null}.
+    [[nodiscard]] nlohmann::json state() const;
+    /// Rebuilds the table from a state() without refitting (the rows keep no models); returns
+    /// "" or a message naming the field.
+    [[nodiscard]] QString setState(const nlohmann::json& state);
+
 signals:
     void selectionChanged();
 

@@ -20,6 +20,8 @@
 #include <QVBoxLayout>
 #include <qcustomplot.h>
 
+#include <algorithm>
+
 namespace kw {
 
 namespace {
@@ -101,6 +103,7 @@ bool SessionPanel::openPath(const QString& path, const koopman::CsvColumns& csv)
     }
     try {
         setSession(koopman::loadSession(path.toStdString(), columns), path);
+        csv_ = columns;
         return true;
     } catch (const std::exception& e) {
         emit errorOccurred(QString::fromStdString(e.what()));
@@ -111,6 +114,7 @@ bool SessionPanel::openPath(const QString& path, const koopman::CsvColumns& csv)
 void SessionPanel::setSession(koopman::Session session, const QString& source) {
     session_ = std::make_shared<const koopman::Session>(std::move(session));
     source_ = source;
+    csv_ = {};
     for (const std::string& w : session_->warnings)
         emit warningIssued(QString::fromStdString(w));
     refreshTable();
@@ -213,6 +217,78 @@ void SessionPanel::applyRoleEdit() {
     runs_->item(row, 1)->setText(roleText(run));
     runs_->item(row, 3)->setText(run.role == koopman::RunRole::Split ? QString::number(run.split) : QString());
     emit sessionChanged();
+}
+
+nlohmann::json SessionPanel::state() const {
+    if (!session_)
+        return {{"path", nullptr}, {"runs", nlohmann::json::array()}};
+    nlohmann::json runs = nlohmann::json::array();
+    for (const koopman::Run& r : session_->runs)
+        runs.push_back({{"name", r.name},
+                        {"role", roleText(r).toStdString()},
+                        {"split", r.role == koopman::RunRole::Split ? nlohmann::json(r.split)
+                                                                    : nlohmann::json(nullptr)}});
+    nlohmann::json s{{"path", QFileInfo(source_).absoluteFilePath().toStdString()},
+                     {"runs", std::move(runs)}};
+    if (!csv_.inputs.empty() || !csv_.outputs.empty())
+        s["csv_columns"] = {{"inputs", csv_.inputs}, {"outputs", csv_.outputs}};
+    return s;
+}
+
+QString SessionPanel::setState(const nlohmann::json& s) {
+    if (!s.is_object() || !s.contains("path"))
+        return tr("session.path: missing");
+    if (s["path"].is_null())
+        return {};
+    if (!s["path"].is_string())
+        return tr("session.path: expected a path");
+    const QString path = QString::fromStdString(s["path"].get<std::string>());
+    koopman::CsvColumns columns;
+    koopman::Session loaded;
+    try {
+        if (s.contains("csv_columns")) {
+            columns.inputs = s["csv_columns"].at("inputs").get<std::vector<std::string>>();
+            columns.outputs = s["csv_columns"].at("outputs").get<std::vector<std::string>>();
+        }
+        loaded = koopman::loadSession(path.toStdString(), columns);
+    } catch (const nlohmann::json::exception& e) {
+        return tr("session.csv_columns: %1").arg(QString::fromUtf8(e.what()));
+    } catch (const std::exception& e) {
+        return tr("session.path: cannot open %1: %2").arg(path, QString::fromStdString(e.what()));
+    }
+    const nlohmann::json runs = s.value("runs", nlohmann::json::array());
+    if (!runs.is_array())
+        return tr("session.runs: expected an array");
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+        const nlohmann::json& r = runs[i];
+        const QString where = QStringLiteral("session.runs[%1]").arg(i);
+        const std::string name = r.value("name", std::string());
+        auto run = std::find_if(loaded.runs.begin(), loaded.runs.end(),
+                                [&name](const koopman::Run& x) { return x.name == name; });
+        if (run == loaded.runs.end())
+            return tr("%1.name: %2 has no run '%3'").arg(where, path, QString::fromStdString(name));
+        const std::string role = r.value("role", std::string());
+        if (role == "train") {
+            run->role = koopman::RunRole::Train;
+        } else if (role == "test") {
+            run->role = koopman::RunRole::Test;
+        } else if (role == "split") {
+            const nlohmann::json split = r.value("split", nlohmann::json());
+            if (!split.is_number_unsigned() || split.get<std::size_t>() < 1 ||
+                split.get<std::size_t>() >= std::size_t(run->samples()))
+                return tr("%1.split: expected 1 … %2 for run '%3'")
+                    .arg(where)
+                    .arg(run->samples() - 1)
+                    .arg(QString::fromStdString(name));
+            run->role = koopman::RunRole::Split;
+            run->split = split.get<std::size_t>();
+        } else {
+            return tr("%1.role: expected train, test or split").arg(where);
+        }
+    }
+    setSession(std::move(loaded), path);
+    csv_ = columns;
+    return {};
 }
 
 } // namespace kw

@@ -30,6 +30,14 @@ public:
     /// Where the session came from (a folder, session.json, .csv or .mat).
     [[nodiscard]] QString sourcePath() const { return source_; }
 
+    /// The open session as a workspace saves it: {"path": absolute source or null,
+    /// "csv_columns": {"inputs", "outputs"} for a CSV, "runs": [{"name", "role", "split"}]}
+    /// — every run's role and split as edited here.
+    [[nodiscard]] nlohmann::json state() const;
+    /// Opens the state's session and applies its roles and splits; returns "" or a message
+    /// naming the field ("session.runs[1].split: …").
+    [[nodiscard]] QString setState(const nlohmann::json& state);
+
 public slots:
     /// Opens any session path (CSV asks for its columns unless `csv` is given). Returns
     /// false and emits errorOccurred on bad input.
@@ -53,6 +61,7 @@ private:
 
     std::shared_ptr<const koopman::Session> session_;
     QString source_;
+    koopman::CsvColumns csv_; ///< the columns a CSV session was read with
     QLabel* summary_;
     QTableWidget* runs_;
     QComboBox* role_;

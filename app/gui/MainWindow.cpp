@@ -50,7 +50,13 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
         return d;
     };
     dock(session_, tr("Session"), QStringLiteral("sessionDock"), Qt::LeftDockWidgetArea);
-    dock(setup_, tr("Model setup"), QStringLiteral("setupDock"), Qt::RightDockWidgetArea);
+    // In a scroll area: the setup grows a row per plugin parameter, and a growing dock
+    // would resize the window past the screen.
+    auto* setupScroll = new QScrollArea(this);
+    setupScroll->setWidget(setup_);
+    setupScroll->setWidgetResizable(true);
+    setupScroll->setFrameShape(QFrame::NoFrame);
+    dock(setupScroll, tr("Model setup"), QStringLiteral("setupDock"), Qt::RightDockWidgetArea);
     auto* resultsDock = dock(results_, tr("Results"), QStringLiteral("resultsDock"), Qt::BottomDockWidgetArea);
     auto* logDock = dock(log_, tr("Log"), QStringLiteral("logDock"), Qt::BottomDockWidgetArea);
     tabifyDockWidget(resultsDock, logDock);
@@ -353,9 +359,13 @@ QString MainWindow::saveScreenshots(const QString& folder) {
         {QStringLiteral("model-setup"), setup_}, {QStringLiteral("results"), results_},
         {QStringLiteral("log"), log_}};
     for (const auto& [name, widget] : shots) {
-        // A dock tabbed behind another (the Log behind the Results) must be in front to be drawn.
-        if (auto* dock = qobject_cast<QDockWidget*>(widget->parentWidget()))
-            dock->raise();
+        // A dock tabbed behind another (the Log behind the Results) must be in front to be
+        // drawn; a panel in a scroll area sits a few parents below its dock.
+        for (QWidget* p = widget->parentWidget(); p; p = p->parentWidget())
+            if (auto* dock = qobject_cast<QDockWidget*>(p)) {
+                dock->raise();
+                break;
+            }
         QApplication::processEvents();
         const QString file = QDir(folder).filePath(QStringLiteral("%1.png").arg(name));
         if (!saveScreenshot(widget, file))

@@ -78,6 +78,7 @@ ModelSetupPanel::ModelSetupPanel(const PluginRegistry& registry, QWidget* parent
         auto* label = new QLabel(QStringLiteral("—"), this);
         label->setObjectName(QString::fromLatin1(key) + QStringLiteral("Label"));
         label->setTextInteractionFlags(Qt::TextSelectableByMouse);
+        label->setWordWrap(true); // a long refusal wraps instead of widening the dock
         labels_[QString::fromLatin1(key)] = label;
         dims->addRow(title, label);
     }

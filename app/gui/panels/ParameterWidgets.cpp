@@ -6,6 +6,7 @@
 #include <QLocale>
 #include <QSpinBox>
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <limits>
@@ -39,6 +40,19 @@ QValidator::State NumberSpinBox::validate(QString& text, int&) const {
     if (!ok || !std::isfinite(v))
         return QValidator::Invalid;
     return v >= minimum() && v <= maximum() ? QValidator::Acceptable : QValidator::Intermediate;
+}
+
+QSize NumberSpinBox::sizeHint() const {
+    QSize hint = QDoubleSpinBox::sizeHint();
+    const int typical = fontMetrics().horizontalAdvance(QStringLiteral("-1.2345e-10")) + 40;
+    hint.setWidth(std::min(hint.width(), typical));
+    return hint;
+}
+
+QSize NumberSpinBox::minimumSizeHint() const {
+    QSize hint = QDoubleSpinBox::minimumSizeHint();
+    hint.setWidth(std::min(hint.width(), sizeHint().width()));
+    return hint;
 }
 
 QWidget* makeParameterWidget(const koopman::PluginParameter& p, QWidget* parent) {

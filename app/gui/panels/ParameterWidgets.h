@@ -23,6 +23,10 @@ public:
     [[nodiscard]] QString textFromValue(double value) const override;
     [[nodiscard]] double valueFromText(const QString& text) const override;
     QValidator::State validate(QString& text, int& pos) const override;
+    /// As wide as a typical value ("-1.2345e-10"), not as the text of ±DBL_MAX: an
+    /// unbounded parameter must not widen the dock past the screen.
+    [[nodiscard]] QSize sizeHint() const override;
+    [[nodiscard]] QSize minimumSizeHint() const override;
 };
 
 [[nodiscard]] QWidget* makeParameterWidget(const koopman::PluginParameter& parameter,

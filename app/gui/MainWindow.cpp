@@ -26,7 +26,9 @@
 #include <QMenuBar>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScreen>
 #include <QScrollArea>
+#include <QScrollBar>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTabWidget>
@@ -56,6 +58,9 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
     setupScroll->setWidget(setup_);
     setupScroll->setWidgetResizable(true);
     setupScroll->setFrameShape(QFrame::NoFrame);
+    setupScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    setupScroll->setMinimumWidth(setup_->minimumSizeHint().width() +
+                                 setupScroll->verticalScrollBar()->sizeHint().width());
     dock(setupScroll, tr("Model setup"), QStringLiteral("setupDock"), Qt::RightDockWidgetArea);
     auto* resultsDock = dock(results_, tr("Results"), QStringLiteral("resultsDock"), Qt::BottomDockWidgetArea);
     auto* logDock = dock(log_, tr("Log"), QStringLiteral("logDock"), Qt::BottomDockWidgetArea);
@@ -167,6 +172,9 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
         log_->info(tr("job cancelled"));
     });
     QSettings settings;
+    // The first start fills most of the screen; later ones come back as they were left.
+    if (const QScreen* screen = QGuiApplication::primaryScreen())
+        resize(screen->availableSize() * 0.9);
     restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
     restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
 }

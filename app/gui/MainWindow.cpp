@@ -17,6 +17,7 @@
 #include "registry/PluginRegistry.h"
 #include "report/ReportWriter.h"
 
+#include <QAction>
 #include <QApplication>
 #include <QDir>
 #include <QDockWidget>
@@ -25,7 +26,9 @@
 #include <QMenuBar>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScreen>
 #include <QScrollArea>
+#include <QScrollBar>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTabWidget>
@@ -49,7 +52,16 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
         return d;
     };
     dock(session_, tr("Session"), QStringLiteral("sessionDock"), Qt::LeftDockWidgetArea);
-    dock(setup_, tr("Model setup"), QStringLiteral("setupDock"), Qt::RightDockWidgetArea);
+    // In a scroll area: the setup grows a row per plugin parameter, and a growing dock
+    // would resize the window past the screen.
+    auto* setupScroll = new QScrollArea(this);
+    setupScroll->setWidget(setup_);
+    setupScroll->setWidgetResizable(true);
+    setupScroll->setFrameShape(QFrame::NoFrame);
+    setupScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    setupScroll->setMinimumWidth(setup_->minimumSizeHint().width() +
+                                 setupScroll->verticalScrollBar()->sizeHint().width());
+    dock(setupScroll, tr("Model setup"), QStringLiteral("setupDock"), Qt::RightDockWidgetArea);
     auto* resultsDock = dock(results_, tr("Results"), QStringLiteral("resultsDock"), Qt::BottomDockWidgetArea);
     auto* logDock = dock(log_, tr("Log"), QStringLiteral("logDock"), Qt::BottomDockWidgetArea);
     tabifyDockWidget(resultsDock, logDock);
@@ -160,6 +172,9 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
         log_->info(tr("job cancelled"));
     });
     QSettings settings;
+    // The first start fills most of the screen; later ones come back as they were left.
+    if (const QScreen* screen = QGuiApplication::primaryScreen())
+        resize(screen->availableSize() * 0.9);
     restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
     restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
 }
@@ -191,12 +206,17 @@ void MainWindow::createMenus() {
     recentMenu_ = file->addMenu(tr("Recent"));
     refreshRecent();
     file->addSeparator();
-    file->addAction(tr("Open workspace…"), QKeySequence(tr("Ctrl+Shift+O")), this, &MainWindow::openWorkspace);
+    file->addAction(tr("Open workspace…"), QKeySequence(tr("Ctrl+Shift+O")), this,
+                    &MainWindow::chooseWorkspace);
     file->addAction(tr("Save workspace as…"), QKeySequence::SaveAs, this, &MainWindow::saveWorkspaceAs);
     file->addSeparator();
     file->addAction(tr("Quit"), QKeySequence::Quit, this, &QWidget::close);
     QMenu* run = menuBar()->addMenu(tr("&Run"));
-    run->addAction(tr("Fit"), QKeySequence(Qt::Key_F5), this, &MainWindow::runFit);
+    QAction* fit = run->addAction(tr("Fit"), QKeySequence(Qt::Key_F5), this, &MainWindow::runFit);
+    // F5 does what the Fit button does: nothing while the guard would refuse the setup.
+    connect(setup_, &ModelSetupPanel::refusalChanged, fit,
+            [fit](bool refused) { fit->setEnabled(!refused); });
+    fit->setEnabled(!setup_->wouldBeRefused());
     run->addAction(tr("Sweep"), QKeySequence(Qt::Key_F6), this, &MainWindow::runSweep);
     run->addAction(tr("Cancel"), QKeySequence(tr("Ctrl+.")), this, &MainWindow::cancelJob);
     QMenu* exp = menuBar()->addMenu(tr("&Export"));
@@ -208,7 +228,7 @@ void MainWindow::createMenus() {
 
 bool MainWindow::openPath(const QString& path) {
     if (path.endsWith(QStringLiteral(".kwworkspace")) || path.endsWith(QStringLiteral(".workspace.json"))) {
-        const QString error = workspace::open(*this, path);
+        const QString error = openWorkspace(path);
         if (!error.isEmpty())
             showError(error);
         else
@@ -219,6 +239,39 @@ bool MainWindow::openPath(const QString& path) {
     if (ok)
         addRecent(path);
     return ok;
+}
+
+QString MainWindow::saveWorkspace(const QString& path) {
+    return workspace::write(
+        {session_->state(), setup_->state(), results_->state(), plots_->state()}, path);
+}
+
+QString MainWindow::openWorkspace(const QString& path) {
+    WorkspaceState state;
+    if (QString error = workspace::read(path, state); !error.isEmpty())
+        return error;
+    // In this order: the session gives the setup its shape, the results need the session
+    // for their selection, the plots show the restored sweep.
+    QString error;
+    if (!state.session.is_null())
+        error = session_->setState(state.session);
+    if (error.isEmpty() && !state.setup.is_null())
+        error = setup_->setState(state.setup);
+    if (error.isEmpty() && !state.results.is_null()) {
+        error = results_->setState(state.results);
+        if (error.isEmpty() && results_->lastSweep())
+            plots_->showSweep(*results_->lastSweep());
+    }
+    if (error.isEmpty() && !state.plots.is_null())
+        error = plots_->setState(state.plots);
+    if (!error.isEmpty())
+        return QStringLiteral("%1: %2").arg(path, error);
+    showStatus(tr("Workspace %1 open").arg(QFileInfo(path).fileName()));
+    log_->info(tr("workspace %1 restored (%2 result rows; restored rows keep no model: fit again "
+                  "for traces)")
+                   .arg(path)
+                   .arg(results_->rowCount()));
+    return {};
 }
 
 void MainWindow::addRecent(const QString& path) {
@@ -241,18 +294,7 @@ void MainWindow::refreshRecent() {
 
 void MainWindow::onSessionChanged() {
     const koopman::Session& s = session_->session();
-    std::uint64_t train = 0;
-    std::uint64_t evaluated = 0;
-    for (const koopman::Run& r : s.runs) {
-        const std::uint64_t k = std::uint64_t(r.samples());
-        if (r.role == koopman::RunRole::Split) {
-            train += r.split;
-        } else if (r.role == koopman::RunRole::Train) {
-            train += k;
-        }
-        evaluated += k;
-    }
-    setup_->setSessionShape(s.outputCount(), s.inputCount(), train, evaluated);
+    setup_->setSession(session_->sharedSession());
     showStatus(tr("Session %1 open").arg(QString::fromStdString(s.name)));
     log_->info(status_->text());
 }
@@ -314,9 +356,13 @@ QString MainWindow::saveScreenshots(const QString& folder) {
         {QStringLiteral("model-setup"), setup_}, {QStringLiteral("results"), results_},
         {QStringLiteral("log"), log_}};
     for (const auto& [name, widget] : shots) {
-        // A dock tabbed behind another (the Log behind the Results) must be in front to be drawn.
-        if (auto* dock = qobject_cast<QDockWidget*>(widget->parentWidget()))
-            dock->raise();
+        // A dock tabbed behind another (the Log behind the Results) must be in front to be
+        // drawn; a panel in a scroll area sits a few parents below its dock.
+        for (QWidget* p = widget->parentWidget(); p; p = p->parentWidget())
+            if (auto* dock = qobject_cast<QDockWidget*>(p)) {
+                dock->raise();
+                break;
+            }
         QApplication::processEvents();
         const QString file = QDir(folder).filePath(QStringLiteral("%1.png").arg(name));
         if (!saveScreenshot(widget, file))
@@ -386,15 +432,22 @@ void MainWindow::saveWorkspaceAs() {
                                                       tr("Workspace (*.kwworkspace)"));
     if (path.isEmpty())
         return;
-    const QString error = workspace::save(*this, path);
-    error.isEmpty() ? log_->info(tr("workspace saved to %1").arg(path)) : showError(error);
+    const QString error = saveWorkspace(path);
+    if (!error.isEmpty())
+        return showError(error);
+    addRecent(path);
+    log_->info(tr("workspace saved to %1").arg(path));
 }
 
-void MainWindow::openWorkspace() {
-    const QString path = QFileDialog::getOpenFileName(this, tr("Open workspace"), {},
-                                                      tr("Workspace (*.kwworkspace)"));
-    if (!path.isEmpty())
-        openPath(path);
+void MainWindow::chooseWorkspace() {
+    // Whatever file is chosen is read as a workspace: a session picked here by mistake is
+    // reported as "not a Koopman workspace", not as a bad session.
+    const QString path = QFileDialog::getOpenFileName(
+        this, tr("Open workspace"), {}, tr("Workspace (*.kwworkspace);;All files (*)"));
+    if (path.isEmpty())
+        return;
+    const QString error = openWorkspace(path);
+    error.isEmpty() ? addRecent(path) : showError(error);
 }
 
 } // namespace kw

@@ -176,10 +176,12 @@ koopman::FitRequest ModelSetupPanel::fitRequest() const {
     // (delays, ridge, rollout, seed) or its plugin's own namespace.
     if (model && model->model->needsBasis()) {
         c.basis = basis_->currentData().toString().toStdString();
-        for (const auto& [id, value] : basisForm_->values().items())
+        const nlohmann::json basisValues = basisForm_->values(); // items() does not own it
+        for (const auto& [id, value] : basisValues.items())
             koopman::setParameter(c, koopman::ParameterOwner::Basis, id, value);
     }
-    for (const auto& [id, value] : modelForm_->values().items())
+    const nlohmann::json modelValues = modelForm_->values();
+    for (const auto& [id, value] : modelValues.items())
         koopman::setParameter(c, koopman::ParameterOwner::Model, id, value);
     c.outputs = outputs_;
     c.inputs = inputs_;

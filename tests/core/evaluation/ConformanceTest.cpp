@@ -1,7 +1,8 @@
 // The conformance vectors of METHOD.md: every case of tests/data/conformance/expected.json
 // run through runFit with the build tree's plugins. Dimensions, samples and statuses must
 // match exactly; NRMSE per set, per output, per run and h-step to 1e-6 relative (1e-2 where
-// the case is "sensitive"); Gaussian centers to 1e-12.
+// the case is "sensitive"; not at all where it is "chaotic", an interpolating fit whose free
+// run amplifies rounding beyond any tolerance); Gaussian centers to 1e-12.
 #include "PluginFixture.h"
 #include "TestSupport.h"
 
@@ -45,7 +46,8 @@ koopman::FitRequest requestFor(const json& c) {
         else if (name == "--order")
             r.config.modelParams["order"] = std::stoi(value);
         else
-            throw std::runtime_error("conformance case uses an argument this test does not map: " + name);
+            throw std::runtime_error("conformance case uses an argument this test does not map: " +
+                                     name);
     }
     return r;
 }
@@ -86,18 +88,18 @@ class ConformanceTest : public QObject {
     QString worstWhere_;
     int checked_ = 0;
     QStringList mismatches_; ///< NRMSE outside the tolerance in the current case
-
-    /// Cases whose free-run NRMSE is decided by rounding, not by the method: measured with an
-    /// SVD of R and with the eigenvalues of R Rᵀ (both METHOD.md §6), whose W differ by 4e-7
-    /// relative, the train NRMSE is 2.79 and 2.60 (expected 3.48): no implementation that is
-    /// not bit-identical meets 1e-2. Dims, samples and statuses are still checked exactly.
-    static bool roundingDecides(const QString& row) {
-        return row == QStringLiteral("fourier nonlinear p2 d1");
-    }
+    /// The current case is "chaotic": its free-run NRMSE is decided by rounding, not by the
+    /// method (measured with an SVD of R and with the eigenvalues of R Rᵀ, both METHOD.md §6,
+    /// whose W differ by 4e-7 relative, the train NRMSE is 2.79 and 2.60; the independent
+    /// implementation itself gives 3.19 or 3.48 on two machines), so only its dimensions,
+    /// samples and statuses are conformance numbers.
+    bool chaotic_ = false;
 
     /// Compares one NRMSE (or null) and records the relative error.
     void compareNumber(const json& expected, const std::optional<double>& actual, double tol,
                        const QString& where) {
+        if (chaotic_)
+            return;
         if (expected.is_null()) {
             QVERIFY2(!actual.has_value(), qPrintable(where + QStringLiteral(": expected null")));
             return;
@@ -106,7 +108,7 @@ class ConformanceTest : public QObject {
         const double e = expected.get<double>();
         const double rel = std::abs(*actual - e) / std::abs(e);
         ++checked_;
-        if (rel > worstRelative_ && !roundingDecides(QString::fromLatin1(QTest::currentDataTag()))) {
+        if (rel > worstRelative_) {
             worstRelative_ = rel;
             worstWhere_ = where;
         }
@@ -184,9 +186,11 @@ private slots:
         const std::string basis = c["basis"].get<std::string>();
         const std::string model = c["model"].get<std::string>();
         if (!plugins_->has(basis, model))
-            QSKIP(qPrintable(QStringLiteral("plugins '%1'/'%2' are not built")
-                                 .arg(QString::fromStdString(basis), QString::fromStdString(model))));
+            QSKIP(
+                qPrintable(QStringLiteral("plugins '%1'/'%2' are not built")
+                               .arg(QString::fromStdString(basis), QString::fromStdString(model))));
         const double tol = c.value("sensitive", false) ? 1e-2 : 1e-6;
+        chaotic_ = c.value("chaotic", false);
 
         const koopman::FitOutcome outcome =
             koopman::runFit(session_, requestFor(c), plugins_->lookup());
@@ -203,18 +207,16 @@ private slots:
         if (c["train"].contains("h_step")) {
             QVERIFY(outcome.trainAhead && outcome.testAhead);
             QCOMPARE(outcome.trainAhead->horizon, c["train"]["h_step"]["horizon"].get<int>());
-            compareScore(c["train"]["h_step"], *outcome.trainAhead, tol, QStringLiteral("train.h_step"));
-            compareScore(c["test"]["h_step"], *outcome.testAhead, tol, QStringLiteral("test.h_step"));
+            compareScore(c["train"]["h_step"], *outcome.trainAhead, tol,
+                         QStringLiteral("train.h_step"));
+            compareScore(c["test"]["h_step"], *outcome.testAhead, tol,
+                         QStringLiteral("test.h_step"));
         }
-        const bool anyDiverged = c["train"]["status"] == "diverged" || c["test"]["status"] == "diverged";
-        QCOMPARE(outcome.status, anyDiverged ? koopman::FitStatus::Diverged : koopman::FitStatus::Ok);
+        const bool anyDiverged =
+            c["train"]["status"] == "diverged" || c["test"]["status"] == "diverged";
+        QCOMPARE(outcome.status,
+                 anyDiverged ? koopman::FitStatus::Diverged : koopman::FitStatus::Ok);
 
-        if (roundingDecides(QString::fromLatin1(QTest::currentDataTag()))) {
-            if (!mismatches_.isEmpty())
-                qInfo("%s", qPrintable(mismatches_.first()));
-            QEXPECT_FAIL("", "the free run of this 15631-column fit amplifies rounding (see "
-                             "roundingDecides)", Continue);
-        }
         QVERIFY2(mismatches_.isEmpty(), qPrintable(mismatches_.join(QStringLiteral("\n"))));
 
         if (c.contains("centers")) {

@@ -19,6 +19,10 @@ namespace {
 /// dropped instead of amplified, far below any singular value that carries signal.
 constexpr double kRelativeRank = 1e-10;
 
+/// The SVDs of the subspace step are JacobiSVD: the matrices are small (at most a few hundred
+/// columns), and Eigen 3.4.0's BDCSVD returned NaN for the row space of [U_f; W_p] of exact
+/// data (a wide, exactly rank-deficient block of the LQ factor).
+
 /// Rows of a data matrix handed to one Householder QR of the streamed factorization.
 constexpr Index kBlockRows = 2048;
 
@@ -64,7 +68,7 @@ private:
 
 /// Min-norm X of M X = rhs with singular values below kRelativeRank·σ_max of M dropped.
 Matrix truncatedSolve(const Matrix& M, const Matrix& rhs) {
-    const Eigen::BDCSVD<Matrix> svd(M, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const Eigen::JacobiSVD<Matrix> svd(M, Eigen::ComputeThinU | Eigen::ComputeThinV);
     const Vector& sigma = svd.singularValues();
     Matrix x = Matrix::Zero(M.cols(), rhs.cols());
     if (sigma.size() == 0 || sigma(0) <= 0.0)
@@ -180,10 +184,75 @@ int maximalOrder(int blockRows, int outputs) {
     return (blockRows - 1) * outputs;
 }
 
-void systemFromObservability(const Matrix& gamma, int outputs, Matrix& A, Matrix& C) {
-    const Index rowsUp = gamma.rows() - outputs;
-    C = gamma.topRows(outputs);
-    A = truncatedSolve(gamma.topRows(rowsUp), gamma.bottomRows(rowsUp));
+namespace {
+
+/// Orthonormal basis (columns) of the row space of M: its right singular vectors whose
+/// singular values exceed kRelativeRank·σ_max. Every projection below is a projection onto the
+/// row space of some rows of the LQ factor, so a rank-deficient block (an input that is not
+/// persistently exciting of order 2s, exact data) drops its null directions instead of
+/// turning rounding into signal.
+Matrix rowSpace(const Matrix& M) {
+    const Eigen::JacobiSVD<Matrix> svd(M, Eigen::ComputeThinV);
+    const Vector& sigma = svd.singularValues();
+    Index rank = 0;
+    if (sigma.size() > 0 && sigma(0) > 0.0)
+        while (rank < sigma.size() && sigma(rank) > kRelativeRank * sigma(0))
+            ++rank;
+    return svd.matrixV().leftCols(rank);
+}
+
+/// Rows of X projected onto the row space of B (both in the coordinates of the LQ factor:
+/// H = L Qᵀ with Q orthonormal, so the geometry of data rows is that of the rows of L).
+Matrix projectOnto(const Matrix& X, const Matrix& B) {
+    const Matrix basis = rowSpace(B);
+    return (X * basis) * basis.transpose();
+}
+
+Matrix stacked(const Matrix& top, const Matrix& bottom) {
+    Matrix out(top.rows() + bottom.rows(), top.cols());
+    out << top, bottom;
+    return out;
+}
+
+} // namespace
+
+N4sidSubspace n4sidSubspace(const Matrix& L, int s, Index m, Index n) {
+    const Index iu = s * m, iw = s * (m + n), iy = s * n;
+    const Matrix Uf = L.middleRows(0, iu);
+    const Matrix Wp = L.middleRows(iu, iw);
+    const Matrix Yf = L.middleRows(iu + iw, iy);
+    // SLICOT IB01ND, METH = 'N': the residuals of W_p and Y_f after their least-squares fit by
+    // U_f, r1 = W_p Π⊥ and r2 = Y_f Π⊥, and P = r2 projected onto the rows of r1 (the oblique
+    // projection Y_f /_{U_f} W_p with the U_f directions removed); its left singular vectors
+    // span the extended observability matrix.
+    const Matrix r1 = Wp - projectOnto(Wp, Uf);
+    const Matrix r2 = Yf - projectOnto(Yf, Uf);
+    const Eigen::JacobiSVD<Matrix> svd(projectOnto(r2, r1), Eigen::ComputeThinU);
+    return {svd.matrixU(), svd.singularValues()};
+}
+
+void systemFromStateRegression(const Matrix& L, const Matrix& gamma, int s, Index m, Index n,
+                               Matrix& A, Matrix& C) {
+    const Index iu = s * m, iw = s * (m + n), iy = s * n;
+    const Index nx = gamma.cols();
+    const Matrix Uf = L.middleRows(0, iu);
+    const Matrix Yf = L.middleRows(iu + iw, iy);
+    const Matrix past = L.topRows(iu + iw); // [U_f; U_p; Y_p]
+    // SLICOT IB01PD, METH = 'N'. The state sequences, implicitly: X_s = Γ⁺ (Y_f projected on
+    // [U_f; W_p]) and X_{s+1} = Γ_up⁺ (Y_{s+1|2s-1} projected on [U_f; W_p; Y_{s|s}]), Γ_up
+    // the first (s−1)·n rows of Γ. Γ has orthonormal columns, so Γ⁺ = Γᵀ.
+    const Matrix state = gamma.transpose() * projectOnto(Yf, past);
+    const Matrix yNow = Yf.topRows(n); // Y_{s|s}
+    const Matrix state1 = truncatedSolve(gamma.topRows(iy - n),
+                                         projectOnto(Yf.bottomRows(iy - n), stacked(past, yNow)));
+    // [X_{s+1}; Y_{s|s}] = [A K1; C K2] [X_s; U_f] in least squares: the whole U_f block is
+    // a regressor, so the part of the projections along the future inputs is absorbed there
+    // (and B, D are fitted afterwards by output error, fitInputMatrices).
+    const Matrix regressors = stacked(state, Uf);
+    const Matrix targets = stacked(state1, yNow);
+    const Matrix theta = truncatedSolve(regressors.transpose(), targets.transpose()).transpose();
+    A = theta.topLeftCorner(nx, nx);
+    C = theta.bottomLeftCorner(n, nx);
 }
 
 namespace {
@@ -311,32 +380,20 @@ N4sidResult identifyN4sid(const std::vector<IoSegment>& segments, const N4sidOpt
                          std::to_string(2 * s - 1) + "), the training " + "parts give " +
                          std::to_string(columns));
 
-    // H = L Qᵀ with L = Rᵀ, blocks [U_f; W_p; Y_f]. Y_f projected on the rows of [U_f; W_p] is
-    // L31 Q1ᵀ + L32 Q2ᵀ; its part along W_p (obliquely, along U_f) is L32 L22⁺ W_p with
-    // W_p = L21 Q1ᵀ + L22 Q2ᵀ. [Q1 Q2] has orthonormal columns, so the SVD of the projection
-    // is that of L32 L22⁺ [L21 L22] (unit weighting W1 = W2 = I).
+    // H = L Qᵀ with L = Rᵀ, blocks [U_f; U_p; Y_p; Y_f]: every row of H is a row of L in the
+    // orthonormal coordinates Qᵀ, so all projections are computed on L (2s(m+n) columns)
+    // instead of the data.
     const Matrix L = R.transpose();
-    const Index iu = s * m, iw = s * (m + n), iy = s * n;
-    const Matrix L21 = L.block(iu, 0, iw, iu);
-    const Matrix L22 = L.block(iu, iu, iw, iw);
-    const Matrix L32 = L.block(iu + iw, iu, iy, iw);
-    const Matrix beta = truncatedSolve(L22.transpose(), L32.transpose()).transpose();
-    Matrix past(iw, iu + iw);
-    past << L21, L22;
-    const Matrix projection = beta * past;
-
-    const Eigen::BDCSVD<Matrix> svd(projection, Eigen::ComputeThinU);
+    const N4sidSubspace subspace = n4sidSubspace(L, s, m, n);
     N4sidResult result;
-    result.singularValues = svd.singularValues();
+    result.singularValues = subspace.singularValues;
     if (result.singularValues.size() == 0 || !(result.singularValues(0) > 0.0))
         throw NumericalError("ssm: the oblique projection of the future outputs is zero "
                              "(the outputs do not depend on the past data)");
     const int order = options.order > 0 ? options.order : orderFromGap(result.singularValues);
 
-    const Matrix gamma =
-        svd.matrixU().leftCols(order) * result.singularValues.head(order).cwiseSqrt().asDiagonal();
     LtiSystem& sys = result.system;
-    systemFromObservability(gamma, static_cast<int>(n), sys.A, sys.C);
+    systemFromStateRegression(L, subspace.leftVectors.leftCols(order), s, m, n, sys.A, sys.C);
     throwIfCancelled(cancel);
     fitInputMatrices(segments, sys.A, sys.C, sys.B, sys.D, result.initialStates, cancel);
     if (!sys.A.allFinite() || !sys.B.allFinite() || !sys.C.allFinite() || !sys.D.allFinite())

@@ -6,3 +6,9 @@ kw_add_test(test_ssm_plugin SOURCES SsmPluginTest.cpp
 if(TARGET kw_model_ssm)
     add_dependencies(test_ssm_plugin kw_model_ssm)
 endif()
+# Against SLICOT: the committed oracle numbers of tests/data/ssm-oracle (tests/oracle/).
+kw_add_test(test_ssm_oracle SOURCES SsmOracleTest.cpp
+            LIBS koopman_evaluation koopman_registry LABELS core ssm plugins)
+if(TARGET kw_model_ssm)
+    add_dependencies(test_ssm_oracle kw_model_ssm)
+endif()

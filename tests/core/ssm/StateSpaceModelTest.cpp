@@ -9,6 +9,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <Eigen/QR>
 
 #include <QObject>
 #include <QtTest>
@@ -239,19 +240,43 @@ private slots:
         QVERIFY((sys.C * x0[2] + D * u1.transpose() - segments[2].y.transpose()).norm() < 1e-9);
     }
 
-    void observabilityShiftGivesAandC() {
-        // Γ = [C; CA; …; CA^{s-1}] T for any invertible T: A = T⁻¹ A T, C = C T.
+    void stateRegressionGivesAandCFromTheLqFactor() {
+        // Exact data of the 4th-order system (one part from its periodic steady state): the
+        // LQ factor of [U_f; U_p; Y_p; Y_f] built here by a plain QR of Hᵀ, the projection has
+        // four singular values above rounding, and the state regression on Γ = the first four
+        // left singular vectors gives the true poles; with Γ T (T orthogonal, another
+        // orthonormal basis of the same space) it gives Tᵀ A T and C T, as a state regression
+        // must (X_s and X_{s+1} both change by Tᵀ).
+        const int s = 10;
         const LtiSystem sys = trueSystem(1, 1);
-        Matrix T(4, 4);
-        T << 1, 2, 0, 0, 0, 1, 0, 3, 0, 0, 1, 0, 1, 0, 0, 1;
-        Matrix gamma(10, 4), row = sys.C;
-        for (int k = 0; k < 10; ++k, row = row * sys.A)
-            gamma.row(k) = row * T;
+        const Part part = periodicPart(sys, whiteInput(600, 1, 5, 0.0), "lq");
+        const Index columns = part.u.rows() - 2 * s + 1;
+        Matrix Ht(columns, 4 * s);
+        for (Index t = 0; t < columns; ++t)
+            for (int r = 0; r < s; ++r) {
+                Ht(t, r) = part.u(t + s + r, 0);         // U_f
+                Ht(t, s + r) = part.u(t + r, 0);         // U_p
+                Ht(t, 2 * s + r) = part.y(t + r, 0);     // Y_p
+                Ht(t, 3 * s + r) = part.y(t + s + r, 0); // Y_f
+            }
+        const Eigen::HouseholderQR<Matrix> qr(Ht);
+        const Matrix L =
+            qr.matrixQR().topRows(4 * s).triangularView<Eigen::Upper>().toDenseMatrix().transpose();
+        const N4sidSubspace sub = n4sidSubspace(L, s, 1, 1);
+        QCOMPARE(sub.singularValues.size(), Index(s));
+        QVERIFY(sub.singularValues(3) > 1e-6 * sub.singularValues(0));
+        QVERIFY(sub.singularValues(4) < 1e-9 * sub.singularValues(0));
         Matrix A, C;
-        systemFromObservability(gamma, 1, A, C);
-        const Matrix expectedA = T.inverse() * sys.A * T;
-        QVERIFY((A - expectedA).cwiseAbs().maxCoeff() < 1e-10);
-        QVERIFY((C - sys.C * T).cwiseAbs().maxCoeff() < 1e-12);
+        const Matrix gamma = sub.leftVectors.leftCols(4);
+        systemFromStateRegression(L, gamma, s, 1, 1, A, C);
+        QVERIFY2(poleError(A, sys.A) < 1e-8, qPrintable(QString::number(poleError(A, sys.A))));
+
+        const Eigen::HouseholderQR<Matrix> rotation(whiteInput(4, 4, 6, 0.0));
+        const Matrix T = rotation.householderQ();
+        Matrix A2, C2;
+        systemFromStateRegression(L, gamma * T, s, 1, 1, A2, C2);
+        QVERIFY((A2 - T.transpose() * A * T).cwiseAbs().maxCoeff() < 1e-9);
+        QVERIFY((C2 - C * T).cwiseAbs().maxCoeff() < 1e-9);
     }
 
     void predictAheadMatchesTheMeasuredOutputs() {

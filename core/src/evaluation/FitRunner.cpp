@@ -6,6 +6,7 @@
 #include "koopman/evaluation/FitGuard.h"
 #include "koopman/evaluation/MemoryBudget.h"
 #include "koopman/lifting/Dimensions.h"
+#include "koopman/models/StateSpaceModel.h"
 
 #include <chrono>
 #include <cmath>
@@ -262,6 +263,9 @@ nlohmann::json FitOutcome::toJson() const {
                      {"breakdown", estimate.breakdown}};
     if (!warnings.empty())
         j["warnings"] = warnings;
+    // The SSM's subspace step in words (docs/ssm.md): its singular values and chosen order.
+    if (const auto* ssm = dynamic_cast<const StateSpaceModel*>(model.get()))
+        j.update(ssm->fitSummary());
     return j;
 }
 

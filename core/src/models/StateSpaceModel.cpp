@@ -353,6 +353,17 @@ nlohmann::json StateSpaceModel::toJson() const {
     return j;
 }
 
+nlohmann::json StateSpaceModel::fitSummary() const {
+    if (!fitted_)
+        return nlohmann::json::object();
+    return {
+        {"ssm",
+         {{"singular_values", std::vector<double>(singularValues_.data(),
+                                                  singularValues_.data() + singularValues_.size())},
+          {"order", system_.order()},
+          {"order_rule", config_.order > 0 ? "user" : "sv-gap"}}}};
+}
+
 StateSpaceModel StateSpaceModel::fromJson(const nlohmann::json& saved) {
     if (!saved.is_object())
         throw InputError("saved model: the ssm model is not a JSON object");

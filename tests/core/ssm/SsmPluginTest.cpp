@@ -6,12 +6,15 @@
 #include "koopman/data/SessionIo.h"
 #include "koopman/evaluation/FitRunner.h"
 #include "koopman/evaluation/SavedModel.h"
+#include "koopman/models/N4sid.h"
 #include "koopman/models/StateSpaceModel.h"
 #include "koopman/prep/Scaling.h"
 #include "registry/PluginRegistry.h"
 
 #include <QObject>
 #include <QtTest>
+
+#include <algorithm>
 
 using namespace koopman;
 
@@ -79,6 +82,17 @@ private slots:
         const nlohmann::json j = out.toJson();
         QVERIFY(j["basis_dim"].is_null() && j["lifted_dim"].is_null());
         QCOMPARE(j["order"].get<int>(), *out.dims.order);
+        // The subspace step in words: the s·n singular values, the order and how it was chosen.
+        QCOMPARE(j["ssm"]["order"].get<int>(), *out.dims.order);
+        QCOMPARE(j["ssm"]["order_rule"].get<std::string>(), std::string("sv-gap"));
+        const auto sv = j["ssm"]["singular_values"].get<std::vector<double>>();
+        QCOMPARE(sv.size(), std::size_t(10));
+        QVERIFY(std::is_sorted(sv.rbegin(), sv.rend()));
+        Vector values = Eigen::Map<const Vector>(sv.data(), Index(sv.size()));
+        QCOMPARE(orderFromGap(values), *out.dims.order);
+        const FitOutcome given = runFit(session, request(3), registry_.lookup());
+        QCOMPARE(given.toJson()["ssm"]["order_rule"].get<std::string>(), std::string("user"));
+        QCOMPARE(given.toJson()["ssm"]["order"].get<int>(), 3);
         qInfo("pendulum ssm: order %d, train NRMSE %.6f, test NRMSE %.6f", *out.dims.order,
               *out.train.nrmse, *out.test.nrmse);
     }

@@ -77,12 +77,15 @@ public:
     [[nodiscard]] Trajectory simulate(const Part& scaledPart) const override;
     [[nodiscard]] Trajectory predictAhead(const Part& scaledPart, int horizon) const override;
     [[nodiscard]] nlohmann::json toJson() const override;
+    /// What `fit --json` adds for the SSM: `ssm: {singular_values, order, order_rule}`,
+    /// order_rule "user" or "sv-gap" (FitOutcome::toJson).
+    [[nodiscard]] nlohmann::json fitSummary() const;
 
     [[nodiscard]] bool fitted() const { return fitted_; }
     [[nodiscard]] const LtiSystem& system() const { return system_; }
     [[nodiscard]] const RowVector& inputMean() const { return inputMean_; }
     [[nodiscard]] const RowVector& outputMean() const { return outputMean_; }
-    /// Singular values of the oblique projection (empty for a loaded model).
+    /// Singular values of the projection P of the N4SID subspace step (N4sid.h), descending.
     [[nodiscard]] const Vector& singularValues() const { return singularValues_; }
 
 private:

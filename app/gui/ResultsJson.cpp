@@ -111,6 +111,8 @@ koopman::FitOutcome outcomeFrom(const json& j, const std::string& where) {
             o.estimate.breakdown = j["estimate"].value("breakdown", std::string());
         }
         o.warnings = j.value("warnings", std::vector<std::string>());
+        if (j.contains("ssm") && j["ssm"].is_object())
+            o.modelSummary = {{"ssm", j["ssm"]}}; // written back as it was read
     } catch (const nlohmann::json::exception& e) {
         bad(where.empty() ? std::string("fit") : where, e.what());
     }

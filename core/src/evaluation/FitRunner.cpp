@@ -193,6 +193,10 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
             out.trainAhead = scoreAhead(*model, scaledTrain, request.horizon);
             out.testAhead = scoreAhead(*model, scaledTest, request.horizon);
         }
+        // The SSM's subspace step in words (docs/ssm.md): its singular values and chosen
+        // order, stored as data so that results read back without a model keep it.
+        if (const auto* ssm = dynamic_cast<const StateSpaceModel*>(model.get()))
+            out.modelSummary = ssm->fitSummary();
         out.model = std::move(model);
     } catch (const std::bad_alloc&) {
         out.status = FitStatus::Failed;
@@ -263,9 +267,8 @@ nlohmann::json FitOutcome::toJson() const {
                      {"breakdown", estimate.breakdown}};
     if (!warnings.empty())
         j["warnings"] = warnings;
-    // The SSM's subspace step in words (docs/ssm.md): its singular values and chosen order.
-    if (const auto* ssm = dynamic_cast<const StateSpaceModel*>(model.get()))
-        j.update(ssm->fitSummary());
+    if (modelSummary.is_object())
+        j.update(modelSummary);
     return j;
 }
 

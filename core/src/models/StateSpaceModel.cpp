@@ -361,7 +361,7 @@ nlohmann::json StateSpaceModel::fitSummary() const {
          {{"singular_values", std::vector<double>(singularValues_.data(),
                                                   singularValues_.data() + singularValues_.size())},
           {"order", system_.order()},
-          {"order_rule", config_.order > 0 ? "user" : "sv-gap"}}}};
+          {"order_rule", requestedOrder(config_) > 0 ? "user" : "sv-gap"}}}};
 }
 
 StateSpaceModel StateSpaceModel::fromJson(const nlohmann::json& saved) {

@@ -88,7 +88,7 @@ private slots:
         FitRequest request;
         request.config.model = "ssm";
         request.config.delays = oracle["delays"].get<int>();
-        request.config.order = reference["order"].get<int>();
+        request.config.modelParams["order"] = reference["order"].get<int>();
         const FitOutcome ours = runFit(session, request, registry_.lookup());
         QVERIFY2(ours.status == FitStatus::Ok, ours.reason.c_str());
         QVERIFY(ours.test.nrmse);

@@ -60,6 +60,10 @@ struct FitOutcome {
     std::shared_ptr<Model> model;       ///< null when refused or failed
     Scaling scaling;
     std::vector<std::string> warnings;
+    /// Extra fields of the `fit` JSON that only a fitted model knows (the SSM's
+    /// `ssm: {singular_values, order, order_rule}`), kept as data so that an outcome read back
+    /// from saved results (no model) writes the same JSON. Empty object when there are none.
+    nlohmann::json modelSummary = nlohmann::json::object();
 
     [[nodiscard]] nlohmann::json toJson() const;
 };

@@ -77,7 +77,7 @@ public:
     [[nodiscard]] Trajectory simulate(const Part& scaledPart) const override;
     [[nodiscard]] Trajectory predictAhead(const Part& scaledPart, int horizon) const override;
     [[nodiscard]] nlohmann::json toJson() const override;
-    /// What `fit --json` adds for the SSM: `ssm: {singular_values, order, order_rule}`,
+    /// What the `fit` JSON adds for the SSM: `ssm: {singular_values, order, order_rule}`,
     /// order_rule "user" or "sv-gap" (FitOutcome::toJson).
     [[nodiscard]] nlohmann::json fitSummary() const;
 

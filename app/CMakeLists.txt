@@ -19,7 +19,7 @@ function(kw_app_library name dir)
     target_link_libraries(${name} PUBLIC ${ARG_LIBS} PRIVATE kw_warnings)
 endfunction()
 
-kw_app_library(koopman_registry registry LIBS koopman_core Qt6::Core)
+kw_app_library(koopman_registry registry LIBS koopman_core koopman_plugin Qt6::Core)
 target_compile_definitions(koopman_registry PRIVATE
     KW_BUILD_PLUGIN_DIR="${KW_PLUGIN_OUTPUT_DIR}"
     KW_INSTALL_PLUGIN_SUBDIR="${KW_PLUGIN_INSTALL_DIR}")

@@ -1,5 +1,7 @@
 # libkoopman-*: the numerical core. Eigen, nlohmann-json, matio, OpenBLAS/LAPACKE and std;
-# QtCore only for the plugin interface headers (Q_DECLARE_INTERFACE). No widgets, ever.
+# no Qt at all (the check at the end of the top level and tests/qtfree keep it so). The one
+# piece that sees Qt is koopman_plugin: the Qt plugin interfaces (include/koopman/plugin/),
+# which adapt plugins to the core's plain BasisFactory / ModelFactory.
 #
 # One shared library per concern, linked in the direction of the dependencies:
 #   data (+prep) <- lifting <- models <- evaluation ;  data <- rigs ;  protocol (freestanding)
@@ -31,6 +33,9 @@ function(kw_core_library name dir)
         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     target_compile_features(${name} PUBLIC cxx_std_17)
     target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE kw_warnings ${ARG_PRIVATE_DEPS})
+    # No QObject lives here: no moc (and the same compile lines with and without Qt, so the
+    # core-only build shares the compiler cache).
+    set_target_properties(${name} PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
     install(TARGETS ${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
@@ -44,7 +49,7 @@ pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 kw_core_library(koopman_models models schema PUBLIC_DEPS koopman_lifting
     PRIVATE_DEPS PkgConfig::OPENBLAS PkgConfig::LAPACKE)
-kw_core_library(koopman_evaluation evaluation PUBLIC_DEPS koopman_models Qt6::Core)
+kw_core_library(koopman_evaluation evaluation PUBLIC_DEPS koopman_models)
 kw_core_library(koopman_rigs rigs PUBLIC_DEPS koopman_data)
 kw_core_library(koopman_protocol protocol)
 get_target_property(kw_protocol_type koopman_protocol TYPE)
@@ -55,13 +60,19 @@ else()
         $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/freestanding>)
 endif()
 
-# What a plugin may depend on: the interfaces and the value types they pass.
-add_library(koopman_plugin_api INTERFACE)
-add_library(koopman::plugin_api ALIAS koopman_plugin_api)
-target_link_libraries(koopman_plugin_api INTERFACE koopman_models Qt6::Core)
-
-# Everything of the core, for the app and the tests.
+# Everything of the core, for the app and the tests: Qt-free.
+set(KW_CORE_LIBRARIES koopman_data koopman_lifting koopman_models koopman_evaluation koopman_rigs
+    koopman_protocol)
+set(KW_CORE_LIBRARIES ${KW_CORE_LIBRARIES} PARENT_SCOPE)
 add_library(koopman_core INTERFACE)
 add_library(koopman::core ALIAS koopman_core)
-target_link_libraries(koopman_core INTERFACE koopman_data koopman_lifting koopman_models
-                      koopman_evaluation koopman_rigs koopman_protocol koopman_plugin_api)
+target_link_libraries(koopman_core INTERFACE ${KW_CORE_LIBRARIES})
+
+# koopman_plugin: the Qt plugin interfaces (BasisPlugin, ModelPlugin with their IIDs) and the
+# adapters that make the core's factories Qt plugins. What a plugin depends on, and what the
+# registry qobject_casts to; headers only. Not part of a core-only build.
+if(NOT KW_CORE_ONLY)
+    add_library(koopman_plugin INTERFACE)
+    add_library(koopman::plugin ALIAS koopman_plugin)
+    target_link_libraries(koopman_plugin INTERFACE koopman_models Qt6::Core)
+endif()

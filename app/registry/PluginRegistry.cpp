@@ -1,6 +1,8 @@
 #include "registry/PluginRegistry.h"
 
 #include "koopman/Error.h"
+#include "koopman/plugin/BasisPlugin.h"
+#include "koopman/plugin/ModelPlugin.h"
 
 #include <QCoreApplication>
 #include <QDir>
@@ -123,6 +125,8 @@ void PluginRegistry::loadFile(const QString& path) {
         reject(path, QStringLiteral("cannot load: %1").arg(loader->errorString()));
         return;
     }
+    // The Qt interface is vetted here and only here; what the entry keeps is its plain
+    // factory base.
     PluginEntry entry{meta, path, nullptr, nullptr};
     if (isBasis)
         entry.basis = qobject_cast<koopman::BasisPlugin*>(instance);
@@ -143,12 +147,12 @@ const PluginEntry* PluginRegistry::entry(const std::string& kind, const std::str
     return it == table.end() ? nullptr : &it->second;
 }
 
-const koopman::BasisPlugin* PluginRegistry::basis(const std::string& id) const {
+const koopman::BasisFactory* PluginRegistry::basis(const std::string& id) const {
     const PluginEntry* e = entry("basis", id);
     return e ? e->basis : nullptr;
 }
 
-const koopman::ModelPlugin* PluginRegistry::model(const std::string& id) const {
+const koopman::ModelFactory* PluginRegistry::model(const std::string& id) const {
     const PluginEntry* e = entry("model", id);
     return e ? e->model : nullptr;
 }

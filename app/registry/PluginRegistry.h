@@ -1,9 +1,10 @@
 #pragma once
 /// @file PluginRegistry.h
-/// @brief Finds, vets and loads the basis and model plugins (QPluginLoader).
+/// @brief Finds, vets and loads the basis and model plugins (QPluginLoader), and hands
+/// them out as the core's plain BasisFactory / ModelFactory.
 #include "koopman/evaluation/FitRunner.h"
-#include "koopman/plugin/BasisPlugin.h"
-#include "koopman/plugin/ModelPlugin.h"
+#include "koopman/lifting/BasisFactory.h"
+#include "koopman/models/ModelFactory.h"
 #include "koopman/schema/PluginMetadata.h"
 
 #include <QString>
@@ -24,12 +25,13 @@ struct PluginLoadError {
     QString reason;
 };
 
-/// @brief A plugin that loaded: its metadata, its file and its interface.
+/// @brief A plugin that loaded: its metadata, its file and the plain factory its Qt
+/// interface is (the engine never sees the Qt side).
 struct PluginEntry {
     koopman::PluginMetadata metadata;
     QString path;
-    const koopman::BasisPlugin* basis = nullptr; ///< set for kind "basis"
-    const koopman::ModelPlugin* model = nullptr; ///< set for kind "model"
+    const koopman::BasisFactory* basis = nullptr; ///< set for kind "basis"
+    const koopman::ModelFactory* model = nullptr; ///< set for kind "model"
 };
 
 /// @brief One registry of plugins, typed by kind and keyed by id.
@@ -49,8 +51,8 @@ public:
     /// Scans the search path once; safe to call again (reloads nothing already loaded).
     void load();
 
-    [[nodiscard]] const koopman::BasisPlugin* basis(const std::string& id) const;
-    [[nodiscard]] const koopman::ModelPlugin* model(const std::string& id) const;
+    [[nodiscard]] const koopman::BasisFactory* basis(const std::string& id) const;
+    [[nodiscard]] const koopman::ModelFactory* model(const std::string& id) const;
     [[nodiscard]] const PluginEntry* entry(const std::string& kind, const std::string& id) const;
     /// Loaded plugins of one kind ("basis" or "model"), sorted by id.
     [[nodiscard]] std::vector<const PluginEntry*> entries(const std::string& kind) const;

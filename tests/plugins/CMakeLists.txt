@@ -7,7 +7,7 @@ set(fixtures "${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
 function(kw_test_plugin target source json)
     qt_add_plugin(${target})
     target_sources(${target} PRIVATE "${fixtures}/${source}")
-    target_link_libraries(${target} PRIVATE koopman_plugin_api)
+    target_link_libraries(${target} PRIVATE koopman_plugin)
     target_compile_definitions(${target} PRIVATE KW_FIXTURE_JSON="${json}" ${ARGN})
     set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${KW_TEST_PLUGIN_DIR}"
                           AUTOMOC_MOC_OPTIONS "-I${fixtures}")

@@ -90,7 +90,7 @@ void prefixWarnings(std::vector<std::string>& into, const std::string& prefix,
 /// Fits a fresh model on `fitParts` and scores its free run on `holdout` (Algorithm 1), with
 /// the scaling of the fitted pieces alone: they are the training data of that fit.
 PartSetScore validate(const Session& session, const ModelConfig& config,
-                      const ModelPlugin& modelPlugin, const BasisPlugin* basisPlugin,
+                      const ModelFactory& modelFactory, const BasisFactory* basisFactory,
                       const ValidationSplit& split, CancelFlag cancel) {
     PartSetScore score;
     if (split.holdout.empty()) {
@@ -100,7 +100,7 @@ PartSetScore validate(const Session& session, const ModelConfig& config,
     }
     try {
         const Scaling scaling = Scaling::fromParts(split.fit, session.inputs, session.outputs);
-        std::unique_ptr<Model> model = modelPlugin.create(config, basisPlugin);
+        std::unique_ptr<Model> model = modelFactory.create(config, basisFactory);
         model->fit(scaled(scaling, split.fit), cancel);
         return scoreFreeRun(*model, scaled(scaling, split.holdout));
     } catch (const std::bad_alloc&) {
@@ -128,8 +128,8 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
     const detail::PreparedFit prepared =
         detail::prepareFit(request.config, session.inputCount(), session.outputCount(), plugins);
     out.config = prepared.config;
-    const ModelPlugin& modelPlugin = *prepared.model;
-    const BasisPlugin* basisPlugin = prepared.basis;
+    const ModelFactory& modelPlugin = *prepared.model;
+    const BasisFactory* basisPlugin = prepared.basis;
 
     const std::vector<Part> trainParts = partsOf(session, PartRole::Train);
     const std::vector<Part> testParts = partsOf(session, PartRole::Test);
@@ -175,7 +175,7 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
     }
 
     try {
-        std::shared_ptr<Model> model = modelPlugin.create(out.config, basisPlugin);
+        std::shared_ptr<Model> model = modelFactory.create(out.config, basisFactory);
         const auto start = std::chrono::steady_clock::now();
         model->fit(scaledTrain, cancel);
         out.fitSeconds =
@@ -215,7 +215,7 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
     }
 
     if (request.validationFraction > 0.0)
-        out.validation = validate(session, out.config, modelPlugin, basisPlugin,
+        out.validation = validate(session, out.config, modelFactory, basisFactory,
                                   splitForValidation(trainParts, request.validationFraction,
                                                      out.config.delays),
                                   cancel);

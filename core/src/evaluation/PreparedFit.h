@@ -8,8 +8,8 @@ namespace koopman::detail {
 /// @brief A request's config resolved against the plugins.
 struct PreparedFit {
     ModelConfig config; ///< inputs/outputs set, only declared parameters kept
-    const ModelPlugin* model = nullptr;
-    const BasisPlugin* basis = nullptr; ///< null for a model without a basis
+    const ModelFactory* model = nullptr;
+    const BasisFactory* basis = nullptr; ///< null for a model without a basis
 };
 
 /// Finds the plugins (InputError listing the known ids for an unknown one), requires a basis

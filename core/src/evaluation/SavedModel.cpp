@@ -110,16 +110,16 @@ SavedModel loadSavedModel(const nlohmann::json& saved, const PluginLookup& plugi
     if (ids.contains("basis") && ids["basis"].is_string())
         out.basisId = ids["basis"].get<std::string>();
 
-    const ModelPlugin* modelPlugin = plugins.model ? plugins.model(out.modelId) : nullptr;
-    if (!modelPlugin)
+    const ModelFactory* modelFactory = plugins.model ? plugins.model(out.modelId) : nullptr;
+    if (!modelFactory)
         throw InputError(where + ": model plugin '" + out.modelId + "' is not loaded");
-    const BasisPlugin* basisPlugin = nullptr;
-    if (modelPlugin->needsBasis()) {
+    const BasisFactory* basisFactory = nullptr;
+    if (modelFactory->needsBasis()) {
         if (out.basisId.empty())
             throw InputError(where + ": missing field 'plugins.basis' for model '" + out.modelId +
                              "'");
-        basisPlugin = plugins.basis ? plugins.basis(out.basisId) : nullptr;
-        if (!basisPlugin)
+        basisFactory = plugins.basis ? plugins.basis(out.basisId) : nullptr;
+        if (!basisFactory)
             throw InputError(where + ": basis plugin '" + out.basisId + "' is not loaded");
     }
 
@@ -140,7 +140,7 @@ SavedModel loadSavedModel(const nlohmann::json& saved, const PluginLookup& plugi
                          "and 'outputs' list " + std::to_string(out.inputs.size()) + " and " +
                          std::to_string(out.outputs.size()));
     try {
-        out.model = modelPlugin->load(field(saved, "model", where), basisPlugin);
+        out.model = modelFactory->load(field(saved, "model", where), basisFactory);
     } catch (const InputError& e) {
         throw InputError(where + ": field 'model': " + e.what());
     } catch (const NumericalError& e) {

@@ -25,7 +25,7 @@ void checkRequest(const SweepRequest& r, const PluginLookup& plugins) {
         throw InputError("sweep: the list of models is empty");
     bool anyKoopman = false;
     for (const auto& id : r.models) {
-        const ModelPlugin* model = plugins.model ? plugins.model(id) : nullptr;
+        const ModelFactory* model = plugins.model ? plugins.model(id) : nullptr;
         if (!model)
             throw InputError("sweep: unknown model '" + id + "'");
         anyKoopman = anyKoopman || model->needsBasis();

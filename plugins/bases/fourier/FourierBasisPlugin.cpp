@@ -1,6 +1,6 @@
 // The fourier basis plugin: a thin factory; the basis lives in koopman_lifting.
-#include "koopman/lifting/BasisPluginAdapter.h"
 #include "koopman/lifting/FourierBasis.h"
+#include "koopman/plugin/BasisPluginAdapter.h"
 
 #include <QObject>
 

@@ -1,6 +1,6 @@
 // The gaussian basis plugin: a thin factory; the basis lives in koopman_lifting.
-#include "koopman/lifting/BasisPluginAdapter.h"
 #include "koopman/lifting/GaussianBasis.h"
+#include "koopman/plugin/BasisPluginAdapter.h"
 
 #include <QObject>
 

@@ -1,6 +1,6 @@
 // The hermite basis plugin: a thin factory; the basis lives in koopman_lifting.
-#include "koopman/lifting/BasisPluginAdapter.h"
 #include "koopman/lifting/HermiteBasis.h"
+#include "koopman/plugin/BasisPluginAdapter.h"
 
 #include <QObject>
 

@@ -1,5 +1,5 @@
 // The bilinear Koopman model plugin: a thin factory, the model lives in koopman_models.
-#include "koopman/models/KoopmanModelPlugin.h"
+#include "koopman/plugin/KoopmanModelPlugin.h"
 
 #include <QObject>
 

@@ -20,7 +20,7 @@ namespace {
 
 /// A model plugin of the test's own: no basis, a fixed estimate, and a model that predicts
 /// the measured outputs plus 0.1, or throws from fit() when asked to.
-class ScriptedModelPlugin : public koopman::ModelPlugin {
+class ScriptedModelFactory : public koopman::ModelFactory {
 public:
     double bytes = 1000.0;
     bool throwOnFit = false;
@@ -29,7 +29,7 @@ public:
     bool needsBasis() const override { return false; }
     int basisVariables(int, int, int) const override { return 0; }
     koopman::ModelDimensions dimensions(const koopman::ModelConfig&,
-                                        const koopman::BasisPlugin*) const override {
+                                        const koopman::BasisFactory*) const override {
         koopman::ModelDimensions d;
         d.regressorDim = 3;
         return d;
@@ -39,10 +39,10 @@ public:
         return {bytes, 5e9, "scripted matrices"};
     }
     std::unique_ptr<koopman::Model> create(const koopman::ModelConfig& config,
-                                           const koopman::BasisPlugin*) const override {
+                                           const koopman::BasisFactory*) const override {
         struct Fitting : kwtest::ScriptedModel {
-            const ScriptedModelPlugin* owner;
-            Fitting(const ScriptedModelPlugin* o, int d)
+            const ScriptedModelFactory* owner;
+            Fitting(const ScriptedModelFactory* o, int d)
                 : ScriptedModel(d, [](const Part&, Index, Index) { return 0.1; }), owner(o) {}
             void fit(const std::vector<Part>&, koopman::CancelFlag) override {
                 ++owner->fits;
@@ -53,15 +53,15 @@ public:
         return std::make_unique<Fitting>(this, config.delays);
     }
     std::unique_ptr<koopman::Model> load(const nlohmann::json&,
-                                         const koopman::BasisPlugin*) const override {
+                                         const koopman::BasisFactory*) const override {
         return nullptr;
     }
 };
 
-koopman::PluginLookup lookupOf(const ScriptedModelPlugin& plugin) {
+koopman::PluginLookup lookupOf(const ScriptedModelFactory& plugin) {
     koopman::PluginLookup l;
     l.basis = [](const std::string&) { return nullptr; };
-    l.model = [&plugin](const std::string& id) -> const koopman::ModelPlugin* {
+    l.model = [&plugin](const std::string& id) -> const koopman::ModelFactory* {
         return id == "scripted" ? &plugin : nullptr;
     };
     l.ids = [](const std::string& kind) {
@@ -116,7 +116,7 @@ private slots:
     }
 
     void scoresTrainAndTestWithTheScriptedModel() {
-        ScriptedModelPlugin plugin;
+        ScriptedModelFactory plugin;
         const auto outcome = koopman::runFit(session_, scriptedRequest(), lookupOf(plugin));
         QCOMPARE(outcome.status, FitStatus::Ok);
         QCOMPARE(plugin.fits, 1);
@@ -136,7 +136,7 @@ private slots:
     }
 
     void aFitThatThrowsIsFailedWithItsReason() {
-        ScriptedModelPlugin plugin;
+        ScriptedModelFactory plugin;
         plugin.throwOnFit = true;
         const auto outcome = koopman::runFit(session_, scriptedRequest(), lookupOf(plugin));
         QCOMPARE(outcome.status, FitStatus::Failed);
@@ -149,7 +149,7 @@ private slots:
     }
 
     void maxMemoryRefusesWithTheNumbers() {
-        ScriptedModelPlugin plugin;
+        ScriptedModelFactory plugin;
         plugin.bytes = 3.0 * 1024 * 1024;
         auto r = scriptedRequest();
         r.maxMemoryBytes = 1024.0 * 1024;
@@ -165,7 +165,7 @@ private slots:
     }
 
     void aSharedBudgetIsHonouredAndReleased() {
-        ScriptedModelPlugin plugin;
+        ScriptedModelFactory plugin;
         plugin.bytes = 600.0;
         koopman::MemoryBudget budget(1000.0, "shared");
         const auto ok = koopman::runFit(session_, scriptedRequest(), lookupOf(plugin), &budget);
@@ -178,7 +178,7 @@ private slots:
     }
 
     void validationHoldsOutTheLastFractionOfEveryTrainingPart() {
-        ScriptedModelPlugin plugin;
+        ScriptedModelFactory plugin;
         auto r = scriptedRequest();
         r.validationFraction = 0.2;
         const auto outcome = koopman::runFit(session_, r, lookupOf(plugin));
@@ -191,7 +191,7 @@ private slots:
     }
 
     void rejectsBadRequestsNamingTheParameter() {
-        ScriptedModelPlugin plugin;
+        ScriptedModelFactory plugin;
         auto r = scriptedRequest();
         r.config.delays = -1;
         QVERIFY(messageOf([&] {

@@ -3,7 +3,7 @@
 #include "TestSupport.h"
 
 #include "koopman/Error.h"
-#include "koopman/lifting/BuiltinBases.h"
+#include "CoreBases.h"
 #include "koopman/lifting/Dimensions.h"
 #include "koopman/lifting/FourierBasis.h"
 #include "koopman/lifting/MultiIndex.h"
@@ -49,10 +49,10 @@ void BasisDimensionsTest::paperDimensions() {
     QFETCH(quint64, fourier);
     QFETCH(quint64, sparseFourier);
     const json params{{"degree", 2}};
-    QCOMPARE(quint64(builtin_bases::dimension("monomial", p, params)), monomial);
-    QCOMPARE(quint64(builtin_bases::dimension("hermite", p, params)), monomial);
-    QCOMPARE(quint64(builtin_bases::dimension("fourier", p, params)), fourier);
-    QCOMPARE(quint64(builtin_bases::dimension("sparse-fourier", p, params)), sparseFourier);
+    QCOMPARE(quint64(kwtest::core_bases::dimension("monomial", p, params)), monomial);
+    QCOMPARE(quint64(kwtest::core_bases::dimension("hermite", p, params)), monomial);
+    QCOMPARE(quint64(kwtest::core_bases::dimension("fourier", p, params)), fourier);
+    QCOMPARE(quint64(kwtest::core_bases::dimension("sparse-fourier", p, params)), sparseFourier);
     // The paper's ρ = 2 sparse form: 4p + C(2p, 2).
     QCOMPARE(quint64(4 * p + p * (2 * p - 1)), sparseFourier);
 }
@@ -62,8 +62,8 @@ void BasisDimensionsTest::builtSizesEqualClosedForms() {
         for (int p = 1; p <= 4; ++p)
             for (int degree = 1; degree <= 4; ++degree) {
                 const json params{{"degree", degree}};
-                const auto basis = builtin_bases::create(id, p, params);
-                const std::uint64_t closed = builtin_bases::dimension(id, p, params);
+                const auto basis = kwtest::core_bases::create(id, p, params);
+                const std::uint64_t closed = kwtest::core_bases::dimension(id, p, params);
                 QCOMPARE(std::uint64_t(basis->size()), closed);
                 QCOMPARE(basis->variables(), p);
                 // What the basis really enumerates: the saved function lists.
@@ -93,10 +93,10 @@ void BasisDimensionsTest::builtSizesEqualClosedForms() {
 }
 
 void BasisDimensionsTest::gaussianSizeIsDegree() {
-    const auto basis = builtin_bases::create("gaussian", 6, json{{"degree", 4}});
+    const auto basis = kwtest::core_bases::create("gaussian", 6, json{{"degree", 4}});
     QCOMPARE(basis->size(), Index(4));
     QCOMPARE(basis->liftedSize(), Index(4));
-    QCOMPARE(builtin_bases::dimension("gaussian", 6, json{{"degree", 4}}), std::uint64_t(4));
+    QCOMPARE(kwtest::core_bases::dimension("gaussian", 6, json{{"degree", 4}}), std::uint64_t(4));
     QVERIFY(!basis->containsLinearTerms());
 }
 
@@ -114,22 +114,22 @@ void BasisDimensionsTest::absurdBasesAreRefused() {
     // Each of these would need from 10^8 functions to beyond 2^64: refused at once (the test
     // would run out of memory or time if anything were enumerated first).
     QVERIFY_THROWS_EXCEPTION(RefusedError,
-                             (void)builtin_bases::create("fourier", 12, json{{"degree", 2}}));
+                             (void)kwtest::core_bases::create("fourier", 12, json{{"degree", 2}}));
     QVERIFY_THROWS_EXCEPTION(RefusedError,
-                             (void)builtin_bases::create("fourier", 100, json{{"degree", 12}}));
+                             (void)kwtest::core_bases::create("fourier", 100, json{{"degree", 12}}));
     QVERIFY_THROWS_EXCEPTION(RefusedError,
-                             (void)builtin_bases::create("monomial", 400, json{{"degree", 12}}));
+                             (void)kwtest::core_bases::create("monomial", 400, json{{"degree", 12}}));
     QVERIFY_THROWS_EXCEPTION(
-        RefusedError, (void)builtin_bases::create("sparse-fourier", 60, json{{"degree", 12}}));
+        RefusedError, (void)kwtest::core_bases::create("sparse-fourier", 60, json{{"degree", 12}}));
     try {
-        (void)builtin_bases::create("hermite", 400, json{{"degree", 12}});
+        (void)kwtest::core_bases::create("hermite", 400, json{{"degree", 12}});
         QFAIL("no RefusedError");
     } catch (const RefusedError& e) {
         QVERIFY2(std::string(e.what()).find("basis 'hermite'") != std::string::npos, e.what());
         QVERIFY2(std::string(e.what()).find("p = 400") != std::string::npos, e.what());
     }
     // The closed form itself is still answered (saturating) without building anything.
-    QCOMPARE(builtin_bases::dimension("monomial", 400, json{{"degree", 12}}),
+    QCOMPARE(kwtest::core_bases::dimension("monomial", 400, json{{"degree", 12}}),
              dims::polynomial(400, 12));
 }
 
@@ -199,16 +199,16 @@ void BasisDimensionsTest::badParametersNameTheParameter() {
     for (int attempt = 0; attempt < 2; ++attempt) {
         try {
             if (attempt == 0)
-                (void)builtin_bases::create(id.toStdString(), 3, parsed);
+                (void)kwtest::core_bases::create(id.toStdString(), 3, parsed);
             else
-                (void)builtin_bases::dimension(id.toStdString(), 3, parsed);
+                (void)kwtest::core_bases::dimension(id.toStdString(), 3, parsed);
             QFAIL("no InputError");
         } catch (const InputError& e) {
             QVERIFY2(QString::fromStdString(e.what()).contains(message), e.what());
         }
     }
     QVERIFY_THROWS_EXCEPTION(InputError,
-                             (void)builtin_bases::create("monomial", 0, json{{"degree", 2}}));
+                             (void)kwtest::core_bases::create("monomial", 0, json{{"degree", 2}}));
 }
 
 QTEST_GUILESS_MAIN(BasisDimensionsTest)

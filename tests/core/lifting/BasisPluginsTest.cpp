@@ -4,7 +4,7 @@
 #include "TestSupport.h"
 
 #include "koopman/Error.h"
-#include "koopman/lifting/BuiltinBases.h"
+#include "CoreBases.h"
 #include "koopman/lifting/Dimensions.h"
 #include "koopman/lifting/FourierBasis.h"
 #include "koopman/lifting/GaussianBasis.h"
@@ -103,7 +103,7 @@ void BasisPluginsTest::eachPlugin() {
     const json params{{"degree", 2}};
     QCOMPARE(quint64(plugin->basisDimension(7, params)), dimensionP7);
     QCOMPARE(plugin->basisDimension(4, params),
-             builtin_bases::dimension(id.toStdString(), 4, params));
+             kwtest::core_bases::dimension(id.toStdString(), 4, params));
     const auto basis = plugin->create(4, params);
     QCOMPARE(QString::fromStdString(basis->id()), id);
     QCOMPARE(std::uint64_t(basis->size()), plugin->basisDimension(4, params));

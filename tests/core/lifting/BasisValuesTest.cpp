@@ -3,7 +3,7 @@
 #include "TestSupport.h"
 
 #include "koopman/Error.h"
-#include "koopman/lifting/BuiltinBases.h"
+#include "CoreBases.h"
 #include "koopman/lifting/FourierBasis.h"
 #include "koopman/lifting/GaussianBasis.h"
 #include "koopman/lifting/HermiteBasis.h"
@@ -202,7 +202,7 @@ void BasisValuesTest::liftedStateLayout() {
     QCOMPARE(zg[6], 1.0);
     // Conformance dimensions: p = 4 (KLM) and p = 6 (KNM) at ρ = 2.
     const auto lifted = [](const char* id, int p) {
-        return LiftedState(builtin_bases::create(id, p, json{{"degree", 2}})).dimension();
+        return LiftedState(kwtest::core_bases::create(id, p, json{{"degree", 2}})).dimension();
     };
     QCOMPARE(lifted("monomial", 4), Index(15));
     QCOMPARE(lifted("monomial", 6), Index(28));

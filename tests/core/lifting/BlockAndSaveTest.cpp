@@ -4,7 +4,7 @@
 #include "TestSupport.h"
 
 #include "koopman/Error.h"
-#include "koopman/lifting/BuiltinBases.h"
+#include "CoreBases.h"
 #include "koopman/lifting/LiftedState.h"
 
 #include <QObject>
@@ -55,7 +55,7 @@ private slots:
 
 void BlockAndSaveTest::blockEqualsOneSample() {
     for (const Case& c : cases()) {
-        const auto basis = builtin_bases::create(c.id, c.p, c.params);
+        const auto basis = kwtest::core_bases::create(c.id, c.p, c.params);
         // 600 rows span three of the internal row chunks, the last one partial.
         const Matrix v = randomSamples(600, c.p, 17);
         Matrix block(v.rows(), basis->liftedSize());
@@ -67,7 +67,7 @@ void BlockAndSaveTest::blockEqualsOneSample() {
             QVERIFY2(one.row(0) == block.row(r), c.id);
         }
         // A block that is a view into a larger matrix (rows and columns of ψ's output).
-        const LiftedState psi(builtin_bases::create(c.id, c.p, c.params));
+        const LiftedState psi(kwtest::core_bases::create(c.id, c.p, c.params));
         Matrix wide = Matrix::Constant(v.rows() + 3, psi.dimension() + 2, -7.0);
         psi.lift(v, wide.block(2, 1, v.rows(), psi.dimension()));
         QVERIFY2(wide.block(2, 1 + c.p, v.rows(), basis->liftedSize()) == block, c.id);
@@ -80,12 +80,12 @@ void BlockAndSaveTest::blockEqualsOneSample() {
 
 void BlockAndSaveTest::saveLoadIsBitIdentical() {
     for (const Case& c : cases()) {
-        const auto original = builtin_bases::create(c.id, c.p, c.params);
+        const auto original = kwtest::core_bases::create(c.id, c.p, c.params);
         // Through text, as a saved model goes.
         const json saved = json::parse(original->toJson().dump());
         QCOMPARE(saved["id"].get<std::string>(), std::string(c.id));
         QCOMPARE(saved["variables"].get<int>(), c.p);
-        const auto loaded = builtin_bases::load(saved);
+        const auto loaded = kwtest::core_bases::load(saved);
         QCOMPARE(loaded->id(), original->id());
         QCOMPARE(loaded->size(), original->size());
         QVERIFY(loaded->toJson() == original->toJson());
@@ -100,33 +100,33 @@ void BlockAndSaveTest::saveLoadIsBitIdentical() {
 void BlockAndSaveTest::tamperedSavesAreRefused() {
     const auto expectError = [](const json& saved, const char* needle) {
         try {
-            (void)builtin_bases::load(saved);
+            (void)kwtest::core_bases::load(saved);
             QFAIL(qPrintable(QStringLiteral("no InputError for ") + needle));
         } catch (const InputError& e) {
             QVERIFY2(std::string(e.what()).find(needle) != std::string::npos, e.what());
         }
     };
-    json monomial = builtin_bases::create("monomial", 3, {{"degree", 2}})->toJson();
+    json monomial = kwtest::core_bases::create("monomial", 3, {{"degree", 2}})->toJson();
     std::swap(monomial["exponents"][0], monomial["exponents"][1]);
     expectError(monomial, "exponents[0]");
-    json fourier = builtin_bases::create("fourier", 2, {{"degree", 1}})->toJson();
+    json fourier = kwtest::core_bases::create("fourier", 2, {{"degree", 1}})->toJson();
     fourier["cos"][3][0] = 2;
     expectError(fourier, "'cos' multipliers");
-    json gaussian = builtin_bases::create("gaussian", 2, {{"degree", 2}})->toJson();
+    json gaussian = kwtest::core_bases::create("gaussian", 2, {{"degree", 2}})->toJson();
     gaussian["centers"][1].erase(1);
     expectError(gaussian, "centers[1]");
-    json sparse = builtin_bases::create("sparse-fourier", 2, {{"degree", 2}})->toJson();
+    json sparse = kwtest::core_bases::create("sparse-fourier", 2, {{"degree", 2}})->toJson();
     sparse.erase("sin");
     expectError(sparse, "field 'sin'");
-    json noVariables = builtin_bases::create("hermite", 2, {{"degree", 2}})->toJson();
+    json noVariables = kwtest::core_bases::create("hermite", 2, {{"degree", 2}})->toJson();
     noVariables.erase("variables");
     expectError(noVariables, "'variables'");
     expectError(json{{"id", "wavelet"}}, "unknown basis 'wavelet'");
 
     // Saved Gaussian centers are used as saved, not redrawn from the seed.
-    json moved = builtin_bases::create("gaussian", 2, {{"degree", 1}})->toJson();
+    json moved = kwtest::core_bases::create("gaussian", 2, {{"degree", 1}})->toJson();
     moved["centers"] = json::array({json::array({0.25, -0.5})});
-    const auto basis = builtin_bases::load(moved);
+    const auto basis = kwtest::core_bases::load(moved);
     Matrix out(1, 1);
     basis->evaluate((Matrix(1, 2) << 0.25, -0.5).finished(), out);
     QCOMPARE(out(0, 0), 1.0);

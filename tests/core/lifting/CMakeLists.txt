@@ -9,6 +9,6 @@ kw_add_test(test_gaussian_centers SOURCES GaussianCentersTest.cpp LIBS koopman_l
 kw_add_test(test_basis_blocks_and_saving SOURCES BlockAndSaveTest.cpp LIBS koopman_lifting
             LABELS core lifting)
 kw_add_test(test_basis_plugins SOURCES BasisPluginsTest.cpp
-            LIBS koopman_lifting koopman_plugin_api Qt6::Core LABELS core lifting plugins)
+            LIBS koopman_lifting koopman_plugin LABELS core lifting plugins)
 add_dependencies(test_basis_plugins kw_basis_monomial kw_basis_hermite kw_basis_gaussian
                  kw_basis_fourier kw_basis_sparse_fourier)

@@ -53,8 +53,8 @@ private slots:
     }
 
     void sizesWithoutBuilding() {
-        const ModelPlugin* klm = registry_->model("linear");
-        const BasisPlugin* mono = registry_->basis("monomial");
+        const ModelFactory* klm = registry_->model("linear");
+        const BasisFactory* mono = registry_->basis("monomial");
         QVERIFY(klm->needsBasis());
         QCOMPARE(klm->basisVariables(1, 2, 1), 4);
         QCOMPARE(registry_->model("nonlinear")->basisVariables(1, 2, 1), 6);
@@ -75,8 +75,8 @@ private slots:
     }
     void fitSaveLoadThroughPlugins() {
         QFETCH(QString, model);
-        const ModelPlugin* plugin = registry_->model(model.toStdString());
-        const BasisPlugin* gaussian = registry_->basis("gaussian");
+        const ModelFactory* plugin = registry_->model(model.toStdString());
+        const BasisFactory* gaussian = registry_->basis("gaussian");
         ModelConfig c = kwmodels::config(model.toStdString(), "gaussian", 5, 1, 1, 1);
         c.seed = 3;
         auto fitted = plugin->create(c, gaussian);

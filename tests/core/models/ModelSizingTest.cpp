@@ -2,7 +2,7 @@
 // vectors' dimensions, what a built model reports, and a finite estimate for huge bases.
 #include "ModelTestSystems.h"
 #include "TestSupport.h"
-#include "koopman/lifting/BuiltinBases.h"
+#include "CoreBases.h"
 #include "koopman/lifting/Dimensions.h"
 #include "koopman/models/LiftedKoopmanModel.h"
 #include "koopman/models/ModelSizing.h"
@@ -20,8 +20,8 @@ ModelDimensions dimsFor(KoopmanKind kind, const std::string& basisId, int degree
                         int n, int m) {
     const ModelConfig c = kwmodels::config(toString(kind), basisId, degree, delays, n, m);
     const int p = koopmanBasisVariables(kind, n, m, delays);
-    return koopmanDimensions(kind, c, builtin_bases::dimension(basisId, p, c.basisParams),
-                             builtin_bases::containsLinearTerms(basisId));
+    return koopmanDimensions(kind, c, kwtest::core_bases::dimension(basisId, p, c.basisParams),
+                             kwtest::core_bases::containsLinearTerms(basisId));
 }
 
 } // namespace

@@ -3,7 +3,7 @@
 #include "ModelTestSystems.h"
 #include "TestSupport.h"
 #include "koopman/Error.h"
-#include "koopman/lifting/BuiltinBases.h"
+#include "CoreBases.h"
 #include "koopman/models/KoopmanNonlinearModel.h"
 #include "koopman/models/LiftedKoopmanModel.h"
 #include "koopman/models/MinNormSolver.h"
@@ -102,7 +102,7 @@ private slots:
         QCOMPARE(saved["model"].get<std::string>(), std::string("nonlinear"));
         QCOMPARE(saved["parameters"]["seed"].get<int>(), 7);
         QCOMPARE(saved["W"]["rows"].get<int>(), 1);
-        const auto knmBack = KoopmanNonlinearModel::fromJson(saved, builtin_bases::load(saved["basis"]));
+        const auto knmBack = KoopmanNonlinearModel::fromJson(saved, kwtest::core_bases::load(saved["basis"]));
         QVERIFY(knmBack->simulate(test).y == knm->simulate(test).y);
         QVERIFY(knmBack->predictAhead(test, 5).y == knm->predictAhead(test, 5).y);
         QCOMPARE(knmBack->config().basisParams["sigma"].get<double>(), 0.7);
@@ -117,7 +117,7 @@ private slots:
                 model.fit(train);
                 const nlohmann::json j = throughText(model.toJson());
                 QCOMPARE(j.contains("H"), kind == KoopmanKind::Bilinear);
-                const auto back = LiftedKoopmanModel::fromJson(kind, j, builtin_bases::load(j["basis"]));
+                const auto back = LiftedKoopmanModel::fromJson(kind, j, kwtest::core_bases::load(j["basis"]));
                 QCOMPARE(back->config().rollout, r);
                 QVERIFY(back->a() == model.a());
                 QVERIFY(back->simulate(test).y == model.simulate(test).y);
@@ -129,7 +129,7 @@ private slots:
         const auto knm = fittedKnm("monomial", 2, 1, {kwmodels::polynomialPart(100, 7)});
         const nlohmann::json good = knm->toJson();
         const auto load = [](const nlohmann::json& j) {
-            return KoopmanNonlinearModel::fromJson(j, builtin_bases::load(j["basis"]));
+            return KoopmanNonlinearModel::fromJson(j, kwtest::core_bases::load(j["basis"]));
         };
         const auto expectError = [&](nlohmann::json j, const char* needle) {
             try {
@@ -157,7 +157,7 @@ private slots:
         expectError(j, "'model'");
         QVERIFY_THROWS_EXCEPTION(InputError, (void)LiftedKoopmanModel::fromJson(
                                                  KoopmanKind::Linear, good,
-                                                 builtin_bases::load(good["basis"])));
+                                                 kwtest::core_bases::load(good["basis"])));
     }
 
     void unstableFitDiverges() {

@@ -52,7 +52,7 @@ private slots:
         QCOMPARE(QString::fromStdString(meta->parameters[0].id), QStringLiteral("order"));
         QCOMPARE(meta->parameters[0].defaultValue.get<int>(), 0);
         QCOMPARE(*meta->parameters[0].min, 0.0);
-        const ModelPlugin* plugin = registry_.model("ssm");
+        const ModelFactory* plugin = registry_.model("ssm");
         QVERIFY(!plugin->needsBasis());
         QCOMPARE(plugin->basisVariables(2, 3, 1), 0);
         ModelConfig c = request(3).config;

@@ -1,9 +1,9 @@
 #pragma once
 #include "koopman/data/Session.h"
 #include "koopman/evaluation/Score.h"
+#include "koopman/lifting/BasisFactory.h"
 #include "koopman/models/Model.h"
-#include "koopman/plugin/BasisPlugin.h"
-#include "koopman/plugin/ModelPlugin.h"
+#include "koopman/models/ModelFactory.h"
 #include "koopman/prep/Scaling.h"
 #include "koopman/schema/PluginMetadata.h"
 
@@ -19,11 +19,12 @@ namespace koopman {
 
 class MemoryBudget;
 
-/// @brief Finds plugins by id; the app fills it from its PluginRegistry, tests from
-/// directly constructed factories. Returns null for an unknown id.
+/// @brief Finds basis and model factories by id; the app fills it from its PluginRegistry
+/// (the loaded Qt plugins, handed out as plain factories), tests from the core's own
+/// factories. Returns null for an unknown id.
 struct PluginLookup {
-    std::function<const BasisPlugin*(const std::string&)> basis;
-    std::function<const ModelPlugin*(const std::string&)> model;
+    std::function<const BasisFactory*(const std::string&)> basis;
+    std::function<const ModelFactory*(const std::string&)> model;
     /// Optional: the ids known for a kind ("basis" or "model"), so that an unknown id's
     /// error can list them. May be left empty.
     std::function<std::vector<std::string>(const std::string& kind)> ids;
@@ -70,8 +71,9 @@ struct FitOutcome {
 
 /// Scales the session (training extremes), cuts it into parts, checks the memory guard,
 /// fits, and scores the free run on training and test parts. Never throws for a bad fit:
-/// refusals and failures come back as the outcome's status and reason. Throws InputError
-/// for an unknown plugin id or a session that cannot be scaled.
+/// refusals and failures come back as the outcome's status and reason, whatever the model
+/// threw mapped by statusOf (FitStatusOf.h). Throws InputError for an unknown plugin id or a
+/// session that cannot be scaled (and lets through what the factory's sizing throws).
 [[nodiscard]] FitOutcome runFit(const Session& session, const FitRequest& request,
                                 const PluginLookup& plugins, MemoryBudget* budget = nullptr,
                                 CancelFlag cancel = nullptr);

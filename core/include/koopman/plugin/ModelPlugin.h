@@ -1,46 +1,14 @@
 #pragma once
 /// @file ModelPlugin.h
-/// @brief The interface a model plugin implements (a thin QObject factory).
-#include "koopman/models/Model.h"
-#include "koopman/models/ModelConfig.h"
-#include "koopman/plugin/BasisPlugin.h"
+/// @brief The Qt plugin interface of a model plugin (a thin QObject factory): a ModelFactory
+/// with an IID. Part of koopman_plugin; the engine takes the plain ModelFactory.
+#include "koopman/models/ModelFactory.h"
 
 #include <QtPlugin>
-#include <nlohmann/json.hpp>
-
-#include <memory>
 
 namespace koopman {
 
-class ModelPlugin {
-public:
-    virtual ~ModelPlugin() = default;
-
-    /// False for models without a lifting (ssm).
-    [[nodiscard]] virtual bool needsBasis() const = 0;
-    /// p, the number of basis variables, for n outputs, m inputs and d delays
-    /// (q for KLM and KBM, q + m for KNM; 0 when !needsBasis()).
-    [[nodiscard]] virtual int basisVariables(int n, int m, int d) const = 0;
-
-    /// Dimensions of a fit, computed without building anything. `basis` is null when
-    /// !needsBasis().
-    [[nodiscard]] virtual ModelDimensions dimensions(const ModelConfig& config,
-                                                     const BasisPlugin* basis) const = 0;
-    /// Memory and work of fitting and evaluating on `trainingPairs` snapshot pairs and
-    /// `evaluatedSamples` simulated samples (the guard's input).
-    [[nodiscard]] virtual ResourceEstimate estimate(const ModelConfig& config,
-                                                    const ModelDimensions& dims,
-                                                    std::uint64_t trainingPairs,
-                                                    std::uint64_t evaluatedSamples) const = 0;
-
-    /// A model ready to fit. `basis` is null when !needsBasis(); the model builds its Basis
-    /// through it with basisVariables(...) variables and config.basisArguments().
-    [[nodiscard]] virtual std::unique_ptr<Model> create(const ModelConfig& config,
-                                                        const BasisPlugin* basis) const = 0;
-    /// Rebuilds a fitted model from Model::toJson() (`basis` rebuilds its basis).
-    [[nodiscard]] virtual std::unique_ptr<Model> load(const nlohmann::json& saved,
-                                                      const BasisPlugin* basis) const = 0;
-};
+class ModelPlugin : public ModelFactory {};
 
 } // namespace koopman
 

@@ -1,22 +1,27 @@
 #pragma once
-/// @file KoopmanModelPlugin.h
-/// @brief The ModelPlugin answers shared by the linear, bilinear and nonlinear plugins, so that
-/// each plugin is only its QObject factory and its metadata. For plugins only: it includes the
-/// Qt plugin interface (koopman_plugin_api), which the Qt-free core library never does.
+/// @file KoopmanModelFactory.h
+/// @brief The ModelFactory answers shared by the linear, bilinear and nonlinear Koopman
+/// models. Qt-free; the Qt plugins instantiate it over their plugin interface
+/// (koopman/plugin/KoopmanModelPlugin.h), tests and Qt-free hosts over ModelFactory itself.
 #include "koopman/Error.h"
 #include "koopman/models/KoopmanNonlinearModel.h"
 #include "koopman/models/LiftedKoopmanModel.h"
+#include "koopman/models/ModelFactory.h"
 #include "koopman/models/ModelSizing.h"
-#include "koopman/plugin/ModelPlugin.h"
 
 #include <memory>
 #include <string>
+#include <type_traits>
 
 namespace koopman {
 
-class KoopmanModelPlugin : public ModelPlugin {
+/// `Interface` is ModelFactory or an interface derived from it (the Qt plugin interface).
+template <class Interface = ModelFactory> class KoopmanModelFactory : public Interface {
+    static_assert(std::is_base_of_v<ModelFactory, Interface>,
+                  "KoopmanModelFactory implements ModelFactory or an interface derived from it");
+
 public:
-    explicit KoopmanModelPlugin(KoopmanKind kind) : kind_(kind) {}
+    explicit KoopmanModelFactory(KoopmanKind kind) : kind_(kind) {}
 
     [[nodiscard]] bool needsBasis() const override { return true; }
 
@@ -25,8 +30,8 @@ public:
     }
 
     [[nodiscard]] ModelDimensions dimensions(const ModelConfig& config,
-                                             const BasisPlugin* basis) const override {
-        const BasisPlugin& b = requireBasis(basis);
+                                             const BasisFactory* basis) const override {
+        const BasisFactory& b = requireBasis(basis);
         const int p = basisVariables(config.outputs, config.inputs, config.delays);
         return koopmanDimensions(kind_, config, b.basisDimension(p, config.basisArguments()),
                                  b.containsLinearTerms());
@@ -39,7 +44,7 @@ public:
     }
 
     [[nodiscard]] std::unique_ptr<Model> create(const ModelConfig& config,
-                                                const BasisPlugin* basis) const override {
+                                                const BasisFactory* basis) const override {
         const int p = basisVariables(config.outputs, config.inputs, config.delays);
         std::shared_ptr<const Basis> built = requireBasis(basis).create(p, config.basisArguments());
         if (kind_ == KoopmanKind::Nonlinear)
@@ -48,7 +53,7 @@ public:
     }
 
     [[nodiscard]] std::unique_ptr<Model> load(const nlohmann::json& saved,
-                                              const BasisPlugin* basis) const override {
+                                              const BasisFactory* basis) const override {
         if (!saved.is_object() || !saved.contains("basis"))
             throw InputError("saved model: missing field 'basis'");
         std::shared_ptr<const Basis> built = requireBasis(basis).load(saved["basis"]);
@@ -58,7 +63,7 @@ public:
     }
 
 private:
-    const BasisPlugin& requireBasis(const BasisPlugin* basis) const {
+    const BasisFactory& requireBasis(const BasisFactory* basis) const {
         if (!basis)
             throw InputError(std::string("model '") + toString(kind_) + "' needs a basis");
         return *basis;

@@ -6,8 +6,8 @@
 /// from the regression on the estimated state sequences (IB01PD), then B, D and every part's
 /// x0 by output-error least squares.
 #include "koopman/Types.h"
-#include "koopman/models/Model.h"
-#include "koopman/models/StateSpaceModel.h"
+#include "koopman/models/LtiSystem.h"
+#include "koopman/models/Model.h" // CancelFlag
 
 #include <vector>
 

@@ -4,6 +4,7 @@
 /// N4SID on mean-removed scaled data, simulated from a least-squares initial state (§7).
 #include "koopman/Types.h"
 #include "koopman/data/Part.h"
+#include "koopman/models/LtiSystem.h"
 #include "koopman/models/Model.h"
 #include "koopman/models/ModelConfig.h"
 
@@ -15,23 +16,6 @@
 #include <vector>
 
 namespace koopman {
-
-/// @brief x_{k+1} = A x_k + B u_k, y_k = C x_k + D u_k (deviation variables: means removed).
-struct LtiSystem {
-    Matrix A; ///< n_x x n_x
-    Matrix B; ///< n_x x m
-    Matrix C; ///< n x n_x
-    Matrix D; ///< n x m
-
-    [[nodiscard]] Index order() const { return A.rows(); }
-    [[nodiscard]] Index inputs() const { return B.cols(); }
-    [[nodiscard]] Index outputs() const { return C.rows(); }
-
-    /// Outputs (rows of u) of the system started at x0 and driven by u (K x m).
-    [[nodiscard]] Matrix simulate(const Vector& x0, const Matrix& u) const;
-    /// The state after feeding rows [0, steps) of u from x0 (x_{steps}).
-    [[nodiscard]] Vector advance(const Vector& x0, const Matrix& u, Index steps) const;
-};
 
 /// @brief The initial state x_0 that makes the outputs of `sys` best fit the first `samples`
 /// rows of y (given the measured inputs u): min-norm least squares on

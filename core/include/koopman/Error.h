@@ -19,11 +19,12 @@ public:
     using std::runtime_error::runtime_error;
 };
 
-/// The user cancelled a running fit (thrown between blocks). A RefusedError, so a job that
-/// only knows refusals still stops cleanly; catch it first to report "cancelled".
-class CancelledError : public RefusedError {
+/// The user cancelled a running fit (thrown between blocks, or while it waits for memory).
+/// Its own type, not a refusal: a cancelled fit is reported as failed, reason "cancelled"
+/// (statusOf in koopman/evaluation/FitStatusOf.h).
+class CancelledError : public std::runtime_error {
 public:
-    using RefusedError::RefusedError;
+    using std::runtime_error::runtime_error;
 };
 
 /// A numerical failure inside a fit (singular system where none was expected, ...).

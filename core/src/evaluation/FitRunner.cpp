@@ -4,6 +4,7 @@
 
 #include "koopman/Error.h"
 #include "koopman/evaluation/FitGuard.h"
+#include "koopman/evaluation/FitStatusOf.h"
 #include "koopman/evaluation/MemoryBudget.h"
 #include "koopman/lifting/Dimensions.h"
 #include "koopman/models/StateSpaceModel.h"
@@ -11,7 +12,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <new>
 #include <optional>
 
 namespace koopman {
@@ -103,12 +103,10 @@ PartSetScore validate(const Session& session, const ModelConfig& config,
         std::unique_ptr<Model> model = modelFactory.create(config, basisFactory);
         model->fit(scaled(scaling, split.fit), cancel);
         return scoreFreeRun(*model, scaled(scaling, split.holdout));
-    } catch (const std::bad_alloc&) {
-        score.status = FitStatus::Failed;
-        score.warnings.push_back("validation fit: out of memory");
-    } catch (const std::exception& e) {
-        score.status = FitStatus::Failed;
-        score.warnings.push_back(std::string("validation fit: ") + e.what());
+    } catch (...) {
+        std::string reason;
+        score.status = statusOf(std::current_exception(), reason, cancel);
+        score.warnings.push_back("validation fit: " + reason);
     }
     return score;
 }
@@ -166,11 +164,10 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
     MemoryBudget::Reservation held;
     try {
         held = guard->reserve(out.estimate.bytes, cancel);
-    } catch (const RefusedError& e) {
-        out.status = FitStatus::Refused;
-        out.reason = e.what();
-        out.train = notScored(FitStatus::Refused);
-        out.test = notScored(FitStatus::Refused);
+    } catch (...) { // refused, or cancelled while waiting
+        out.status = statusOf(std::current_exception(), out.reason, cancel);
+        out.train = notScored(out.status);
+        out.test = notScored(out.status);
         return out;
     }
 
@@ -198,17 +195,10 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
         if (const auto* ssm = dynamic_cast<const StateSpaceModel*>(model.get()))
             out.modelSummary = ssm->fitSummary();
         out.model = std::move(model);
-    } catch (const std::bad_alloc&) {
-        out.status = FitStatus::Failed;
-        out.reason = "out of memory while fitting (the estimate was " +
-                     formatBytes(out.estimate.bytes) + ")";
-    } catch (const std::exception& e) {
-        out.status = FitStatus::Failed;
-        out.reason = (cancel && cancel->load()) ? std::string("cancelled") : std::string(e.what());
-    }
-    if (out.status == FitStatus::Failed) {
-        out.train = notScored(FitStatus::Failed);
-        out.test = notScored(FitStatus::Failed);
+    } catch (...) {
+        out.status = statusOf(std::current_exception(), out.reason, cancel);
+        out.train = notScored(out.status);
+        out.test = notScored(out.status);
         out.trainAhead.reset();
         out.testAhead.reset();
         return out;

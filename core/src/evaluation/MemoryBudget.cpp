@@ -124,7 +124,7 @@ MemoryBudget::Reservation MemoryBudget::reserve(double bytes, CancelFlag cancel)
     // the total fits, so this can not wait forever.
     while (reserved_ + bytes > total_ && reserved_ > 0.0) {
         if (cancel && cancel->load())
-            throw RefusedError("cancelled while waiting for memory");
+            throw CancelledError("cancelled while waiting for memory");
         released_.wait_for(lock, std::chrono::milliseconds(100));
     }
     reserved_ += bytes;

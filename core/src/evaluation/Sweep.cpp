@@ -1,6 +1,7 @@
 #include "koopman/evaluation/Sweep.h"
 
 #include "koopman/Error.h"
+#include "koopman/evaluation/FitStatusOf.h"
 #include "koopman/evaluation/MemoryBudget.h"
 #include "koopman/evaluation/ParallelFor.h"
 #include "koopman/models/BlasThreads.h"
@@ -105,22 +106,18 @@ ModelConfig configOf(const SweepCell& cell, const ModelConfig& common) {
 }
 
 /// runFit never throws for a bad fit, but a cell must not stop the sweep even when
-/// something unexpected escapes (bad_alloc of an under-estimated fit, say).
+/// something escapes it (an InputError of this cell's delays, a bad_alloc while sizing):
+/// such a cell gets the status and reason the one mapping gives, as inside runFit.
 FitOutcome guardedFit(const Session& session, const FitRequest& request,
                       const PluginLookup& plugins, MemoryBudget* budget, CancelFlag cancel) {
     try {
         return runFit(session, request, plugins, budget, cancel);
-    } catch (const std::bad_alloc&) {
+    } catch (...) {
         FitOutcome o;
         o.config = request.config;
-        o.status = FitStatus::Refused;
-        o.reason = "out of memory while fitting";
-        return o;
-    } catch (const std::exception& e) {
-        FitOutcome o;
-        o.config = request.config;
-        o.status = FitStatus::Failed;
-        o.reason = e.what();
+        o.status = statusOf(std::current_exception(), o.reason, cancel);
+        o.train.status = o.status;
+        o.test.status = o.status;
         return o;
     }
 }

@@ -7,6 +7,8 @@ kw_add_test(test_traces SOURCES TracesTest.cpp ScriptedModel.h LIBS koopman_eval
             LABELS core evaluation)
 kw_add_test(test_improvement SOURCES ImprovementTest.cpp LIBS koopman_evaluation
             LABELS core evaluation)
+kw_add_test(test_fit_status SOURCES FitStatusTest.cpp ScriptedModel.h LIBS koopman_evaluation
+            LABELS core evaluation)
 kw_add_test(test_memory_budget SOURCES MemoryBudgetTest.cpp LIBS koopman_evaluation
             LABELS core evaluation)
 kw_add_test(test_fit_runner SOURCES FitRunnerTest.cpp ScriptedModel.h PluginFixture.h

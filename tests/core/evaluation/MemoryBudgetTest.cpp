@@ -126,16 +126,16 @@ private slots:
         MemoryBudget budget(100.0, "test");
         auto first = budget.reserve(80.0);
         std::atomic<bool> cancel{false};
-        std::atomic<bool> refused{false};
+        std::atomic<bool> stopped{false};
         std::thread waiter([&] {
             try {
                 auto r = budget.reserve(50.0, &cancel);
-            } catch (const koopman::RefusedError&) {
-                refused = true;
+            } catch (const koopman::CancelledError&) {
+                stopped = true; // a cancel, not a refusal
             }
         });
         cancel = true;
-        QTRY_VERIFY_WITH_TIMEOUT(refused.load(), 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(stopped.load(), 5000);
         waiter.join();
         QCOMPARE(budget.reserved(), 80.0);
     }

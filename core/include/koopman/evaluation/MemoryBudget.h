@@ -70,8 +70,8 @@ public:
     [[nodiscard]] bool canEverFit(double bytes) const { return bytes <= total_; }
 
     /// Reserves `bytes`, waiting while other reservations leave too little free. Throws
-    /// RefusedError (with `refusalMessage`) when bytes > total, and RefusedError
-    /// ("cancelled") when `cancel` is set while waiting.
+    /// RefusedError (with `refusalMessage`) when bytes > total, and CancelledError when
+    /// `cancel` is set while waiting.
     [[nodiscard]] Reservation reserve(double bytes, CancelFlag cancel = nullptr);
 
     /// The guard's one-line refusal: what the fit needs, why (the estimate's breakdown and

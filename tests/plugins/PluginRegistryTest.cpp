@@ -20,7 +20,7 @@ private slots:
     void goodPluginsLoadDespiteBrokenOnes() {
         kw::PluginRegistry registry({QStringLiteral(KW_TEST_PLUGIN_DIR)});
         registry.load();
-        const koopman::BasisPlugin* constant = registry.basis("test-constant");
+        const koopman::BasisFactory* constant = registry.basis("test-constant");
         QVERIFY(constant);
         QCOMPARE(constant->basisDimension(3, {{"degree", 4}}), std::uint64_t(4));
         auto basis = constant->create(3, {{"degree", 2}, {"value", 0.25}});
@@ -28,7 +28,7 @@ private slots:
         koopman::Matrix out(5, 2);
         basis->evaluate(v, out);
         QCOMPARE(out(4, 1), 0.25);
-        const koopman::ModelPlugin* echo = registry.model("test-echo");
+        const koopman::ModelFactory* echo = registry.model("test-echo");
         QVERIFY(echo);
         QVERIFY(!echo->needsBasis());
         const kw::PluginEntry* entry = registry.entry("basis", "test-constant");

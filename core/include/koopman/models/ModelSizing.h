@@ -1,7 +1,7 @@
 #pragma once
 /// @file ModelSizing.h
 /// @brief Dimensions and cost of the Koopman models, known before anything is built: what the
-/// model plugins answer for ModelPlugin::dimensions / estimate (the memory guard's input).
+/// model factories answer for ModelFactory::dimensions / estimate (the memory guard's input).
 #include "koopman/models/ModelConfig.h"
 
 #include <cstdint>
@@ -17,7 +17,7 @@ enum class KoopmanKind { Linear, Bilinear, Nonlinear };
 /// p: q = n(d+1) + m·d for KLM and KBM, q + m for KNM (METHOD.md §3).
 [[nodiscard]] int koopmanBasisVariables(KoopmanKind kind, int outputs, int inputs, int delays);
 
-/// Dimensions from N_h (`basisDim`, as BasisPlugin::basisDimension gives it, possibly
+/// Dimensions from N_h (`basisDim`, as BasisFactory::basisDimension gives it, possibly
 /// saturated) and whether ψ leaves the degree-one terms out. All sums and products saturate.
 [[nodiscard]] ModelDimensions koopmanDimensions(KoopmanKind kind, const ModelConfig& config,
                                                 std::uint64_t basisDim, bool containsLinearTerms);

@@ -126,8 +126,8 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
     const detail::PreparedFit prepared =
         detail::prepareFit(request.config, session.inputCount(), session.outputCount(), plugins);
     out.config = prepared.config;
-    const ModelFactory& modelPlugin = *prepared.model;
-    const BasisFactory* basisPlugin = prepared.basis;
+    const ModelFactory& modelFactory = *prepared.model;
+    const BasisFactory* basisFactory = prepared.basis;
 
     const std::vector<Part> trainParts = partsOf(session, PartRole::Train);
     const std::vector<Part> testParts = partsOf(session, PartRole::Test);

@@ -2,12 +2,15 @@
 #include "cli/CliSupport.h"
 #include "cli/Commands.h"
 #include "cli/ParameterOptions.h"
+#include "cli/ProgressLine.h"
 #include "cli/ScoreTable.h"
+#include "registry/HostMachineRate.h"
 
 #include "koopman/BuildInfo.h"
 #include "koopman/Error.h"
 #include "koopman/data/SessionIo.h"
 #include "koopman/evaluation/FitRunner.h"
+#include "koopman/models/FitProgress.h"
 
 #include <QCommandLineParser>
 
@@ -36,9 +39,12 @@ void addFitOptions(QCommandLineParser& parser, const ParameterOptions& parameter
     value("horizon", "Also score h-step-ahead predictions for this h >= 1.", "H");
     value("max-memory", "Refuse a fit needing more than this (bytes, or with K/M/G/T; "
                         "default 70% of the available memory).", "BYTES");
-    value("max-seconds", "Refuse a fit whose estimated work takes longer than this at the "
-                         "nominal 2 GFLOP/s (default 600; 0: no limit).", "S");
+    value("max-seconds", "Refuse a fit whose estimated work takes longer than this at this "
+                         "machine's measured rate (default: no limit).", "S");
     value("save", "Write the fitted model to this MODEL.json.", "MODEL.json");
+    parser.addOption({QStringLiteral("quiet"),
+                      QStringLiteral("No progress line on stderr (there is one only on a "
+                                     "terminal, for fits longer than a second).")});
     addJsonOption(parser);
     addCsvColumnOptions(parser);
     addPluginDirOption(parser);
@@ -78,6 +84,7 @@ koopman::FitRequest requestFrom(const QCommandLineParser& parser,
     r.maxMemoryBytes = bytesOption(parser, QStringLiteral("max-memory"), 0.0);
     r.maxSeconds = doubleOption(parser, QStringLiteral("max-seconds"),
                                 koopman::FitRequest{}.maxSeconds, 0.0, 1e12);
+    r.rate = kw::hostMachineRate();
     return r;
 }
 
@@ -121,6 +128,12 @@ int runFitCommand(const QStringList& arguments) {
 
     koopman::FitOutcome outcome;
     try {
+        ProgressLine line(!parser.isSet(QStringLiteral("quiet")) &&
+                              ProgressLine::stderrIsTerminal());
+        const koopman::ScopedFitProgress progress(
+            [&line](const std::string& stage, double done, double total) {
+                line.update(stage, total > 0.0 ? done / total : 0.0);
+            });
         outcome = koopman::runFit(session, request, lookup);
     } catch (const koopman::InputError& e) {
         throw CliError(e.what());

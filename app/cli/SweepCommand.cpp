@@ -2,8 +2,10 @@
 #include "cli/CliSupport.h"
 #include "cli/Commands.h"
 #include "cli/ParameterOptions.h"
+#include "cli/ProgressLine.h"
 #include "report/ReportWriter.h"
 #include "report/SweepTables.h"
+#include "registry/HostMachineRate.h"
 
 #include "koopman/Error.h"
 #include "koopman/evaluation/Sweep.h"
@@ -46,12 +48,12 @@ void addSweepOptions(QCommandLineParser& p, const ParameterOptions& parameters) 
     opt("jobs", "Cells fitted in parallel (default: all cores).", "N");
     opt("max-memory", "Memory budget shared by all parallel fits (bytes, K/M/G suffix).",
         "BYTES");
-    opt("max-seconds", "Refuse a cell whose estimated work takes longer than this at the "
-                       "nominal 2 GFLOP/s (default 600; 0: no limit).", "S");
+    opt("max-seconds", "Refuse a cell whose estimated work takes longer than this at its "
+                       "share of this machine's measured rate (default 600; 0: no limit).", "S");
     opt("horizon", "Also score the h-step-ahead NRMSE.", "H");
     // Every other model and basis parameter, shared by all cells, from the plugins' schemas.
     parameters.addTo(p);
-    opt("quiet", "No progress lines on stderr.");
+    opt("quiet", "No progress line on stderr (there is one only on a terminal).");
     addJsonOption(p);
     addPluginDirOption(p);
     addCsvColumnOptions(p);
@@ -114,6 +116,7 @@ koopman::SweepRequest requestFrom(const QCommandLineParser& p, const ParameterOp
     r.maxMemoryBytes = bytesOption(p, QStringLiteral("max-memory"), 0.0);
     r.maxSeconds = doubleOption(p, QStringLiteral("max-seconds"),
                                 koopman::SweepRequest{}.maxSeconds, 0.0, 1e12);
+    r.rate = kw::hostMachineRate();
     r.horizon = intOption(p, QStringLiteral("horizon"), 0, 1, 100000);
 
     // The plugins the cells use, for the bounds of the ranges and the shared parameters.
@@ -180,13 +183,15 @@ int runSweepCommand(const QStringList& arguments) {
 
     koopman::SweepResult result;
     try {
-        result = koopman::runSweep(
-            session, request, registry->lookup(),
-            [quiet](int done, int total, const std::string& label) {
-                if (!quiet)
-                    printError(QStringLiteral("[%1/%2] %3").arg(done).arg(total).arg(
-                        QString::fromStdString(label)));
-            });
+        // Cells done of all, and the one that just finished (several run at once, so "the
+        // current cell" is the latest to end).
+        ProgressLine line(!quiet && ProgressLine::stderrIsTerminal());
+        result = koopman::runSweep(session, request, registry->lookup(),
+                                   [&line](int done, int total, const std::string& label) {
+                                       line.update("[" + std::to_string(done) + "/" +
+                                                       std::to_string(total) + "] " + label,
+                                                   total > 0 ? double(done) / total : 0.0);
+                                   });
     } catch (const koopman::InputError& e) {
         throw CliError(e.what());
     }

@@ -14,6 +14,7 @@
 #include "jobs/JobRunner.h"
 #include "koopman/data/Part.h"
 #include "koopman/data/SessionIo.h"
+#include "registry/HostMachineRate.h"
 #include "registry/PluginRegistry.h"
 #include "report/ReportWriter.h"
 
@@ -105,6 +106,7 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
     statusBar()->addPermanentWidget(progress_);
     statusBar()->addPermanentWidget(cancel_);
     createMenus();
+    learnMachineRate();
 
     for (const PluginLoadError& e : registry_.errors())
         log_->warning(tr("plugin skipped: %1: %2").arg(e.path, e.reason));
@@ -133,6 +135,12 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
         progress_->setValue(done);
         showStatus(tr("%1 of %2: %3").arg(done).arg(total).arg(label));
     });
+    connect(runner_, &JobRunner::fitProgress, this,
+            [this](quint64, const QString& stage, double fraction) {
+                progress_->setRange(0, 1000);
+                progress_->setValue(int(1000.0 * fraction));
+                showStatus(tr("Running a fit: %1, %2 %").arg(stage).arg(int(100.0 * fraction)));
+            });
     connect(runner_, &JobRunner::idle, this, [this] {
         cancel_->setEnabled(false);
         progress_->setRange(0, 1);
@@ -316,6 +324,19 @@ void MainWindow::runSweep() {
 }
 
 void MainWindow::cancelJob() { runner_->cancel(); }
+
+void MainWindow::learnMachineRate() {
+    // The cache file (or KOOPMAN_FLOPS_RATE) answers at once; otherwise the quarter-second
+    // calibration runs on the slot's worker and the estimate switches to it when it is done.
+    if (const auto known = knownHostMachineRate()) {
+        setup_->setMachineRate(*known);
+        return;
+    }
+    rateJob_.start([this](const JobContext&) -> JobSlot::Delivery {
+        const koopman::MachineRate rate = hostMachineRate();
+        return [this, rate] { setup_->setMachineRate(rate); };
+    });
+}
 
 QString MainWindow::exportEverything(const QString& folder) {
     const auto sweep = results_->lastSweep();

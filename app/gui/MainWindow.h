@@ -1,4 +1,6 @@
 #pragma once
+#include "jobs/JobSlot.h"
+
 #include <QMainWindow>
 
 class QLabel;
@@ -65,6 +67,7 @@ private:
     void chooseExportEverything();
     void saveWorkspaceAs();
     void chooseWorkspace();
+    void learnMachineRate();
 
     PluginRegistry& registry_;
     SessionPanel* session_;
@@ -77,6 +80,7 @@ private:
     QPushButton* cancel_;
     QLabel* status_;
     QMenu* recentMenu_ = nullptr;
+    JobSlot rateJob_; ///< measures the host's fit rate once, off the GUI thread
 };
 
 } // namespace kw

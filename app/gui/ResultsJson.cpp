@@ -109,6 +109,10 @@ koopman::FitOutcome outcomeFrom(const json& j, const std::string& where) {
             o.estimate.bytes = j["estimate"].value("bytes", 0.0);
             o.estimate.flops = j["estimate"].value("flops", 0.0);
             o.estimate.breakdown = j["estimate"].value("breakdown", std::string());
+            // Results saved before the rate was measured carry none: the nominal one.
+            o.rate.flopsPerSecond =
+                j["estimate"].value("flops_per_second", koopman::kNominalFlopsPerSecond);
+            o.rate.source = j["estimate"].value("rate_source", std::string("nominal"));
         }
         o.warnings = j.value("warnings", std::vector<std::string>());
         if (j.contains("ssm") && j["ssm"].is_object())

@@ -4,7 +4,10 @@
 
 #include <QThread>
 
+#include "koopman/models/FitProgress.h"
+
 #include <algorithm>
+#include <chrono>
 
 namespace kw {
 
@@ -37,6 +40,21 @@ quint64 JobRunner::startFit(std::shared_ptr<const koopman::Session> session,
     const quint64 g = slot_.start(
         [this, session = std::move(session), request = std::move(request),
          lookup](const JobContext& job) -> JobSlot::Delivery {
+            // The engine's progress (stage, rows of the Gram), at most ten reports a second
+            // so the GUI thread is not flooded.
+            auto last = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+            const koopman::ScopedFitProgress listen(
+                [this, job, &last](const std::string& stage, double done, double total) {
+                    const auto now = std::chrono::steady_clock::now();
+                    if (now - last < std::chrono::milliseconds(100) && done < total)
+                        return;
+                    last = now;
+                    const double fraction = total > 0.0 ? std::clamp(done / total, 0.0, 1.0) : 0.0;
+                    const QString text = QString::fromStdString(stage);
+                    job.post([this, g = job.generation, fraction, text]() {
+                        emit fitProgress(g, text, fraction);
+                    });
+                });
             auto outcome = std::make_shared<const koopman::FitOutcome>(
                 koopman::runFit(*session, request, lookup, nullptr, job.cancel));
             return [this, g = job.generation, outcome]() { emit fitFinished(g, outcome); };

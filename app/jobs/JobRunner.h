@@ -46,7 +46,11 @@ public:
 
 signals:
     void started(quint64 generation, const QString& what);
+    /// A sweep's cells: `done` of `total`, `label` the cell that just finished.
     void progress(quint64 generation, int done, int total, const QString& label);
+    /// A fit's stage ("fit", "scoring", "validation fit", …) and the fraction of it done,
+    /// from the engine (rows of the Gram streamed), at most ten times a second.
+    void fitProgress(quint64 generation, const QString& stage, double fraction);
     void fitFinished(quint64 generation, std::shared_ptr<const koopman::FitOutcome> outcome);
     void sweepFinished(quint64 generation, std::shared_ptr<const koopman::SweepResult> result);
     void failed(quint64 generation, const QString& message);

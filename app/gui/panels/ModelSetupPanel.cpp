@@ -185,11 +185,19 @@ koopman::FitRequest ModelSetupPanel::fitRequest() const {
         koopman::setParameter(c, koopman::ParameterOwner::Model, id, value);
     c.outputs = outputs_;
     c.inputs = inputs_;
+    request.rate = rate_;
     return request;
 }
 
 koopman::SweepRequest ModelSetupPanel::sweepRequest() const {
-    return sweep_->request(fitRequest().config);
+    koopman::SweepRequest r = sweep_->request(fitRequest().config);
+    r.rate = rate_;
+    return r;
+}
+
+void ModelSetupPanel::setMachineRate(const koopman::MachineRate& rate) {
+    rate_ = rate;
+    updateEstimate();
 }
 
 nlohmann::json ModelSetupPanel::state() const {
@@ -275,12 +283,20 @@ void ModelSetupPanel::showEstimate() {
         labels_[QStringLiteral("basisDim")]->setText(dimText(v.dims.basisDim));
         labels_[QStringLiteral("liftedDim")]->setText(dimText(v.dims.liftedDim));
         labels_[QStringLiteral("regressorDim")]->setText(dimText(v.dims.regressorDim));
+        // The time in words at the rate the fit will be guarded at: "about 3 min on this
+        // machine" once the host's rate is measured, the nominal guess until then.
         labels_[QStringLiteral("memory")]->setText(
-            QStringLiteral("%1, %2 s")
-                .arg(QString::fromStdString(koopman::formatBytes(v.estimate.bytes)))
-                .arg(v.seconds, 0, 'g', 3));
+            tr("%1, %2 %3")
+                .arg(QString::fromStdString(koopman::formatBytes(v.estimate.bytes)),
+                     QString::fromStdString(koopman::durationInWords(v.seconds)),
+                     rate_.source == "nominal" ? tr("at the nominal 2 GFLOP/s")
+                                               : tr("on this machine")));
         labels_[QStringLiteral("memory")]->setToolTip(
-            QString::fromStdString(v.estimate.breakdown));
+            tr("%1\n%2 floating-point operations at %3 GFLOP/s (%4)")
+                .arg(QString::fromStdString(v.estimate.breakdown))
+                .arg(v.estimate.flops, 0, 'g', 3)
+                .arg(rate_.flopsPerSecond / 1e9, 0, 'g', 3)
+                .arg(QString::fromStdString(rate_.source)));
         refused_ = v.refused();
         labels_[QStringLiteral("guard")]->setText(
             refused_ ? tr("would be refused: %1").arg(QString::fromStdString(v.reason))

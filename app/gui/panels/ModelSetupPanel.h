@@ -44,6 +44,9 @@ public:
     /// Session shape for the dimension and memory labels: n, m and the training pairs.
     /// The session the guard measures a fit on (its training pairs, as runFit counts them).
     void setSession(std::shared_ptr<const koopman::Session> session);
+    /// The rate the time estimate uses (the host's measured one once it is known; until then
+    /// the nominal rate). Fits and sweeps are requested at it.
+    void setMachineRate(const koopman::MachineRate& rate);
     void setBasis(const QString& id);
     void setModel(const QString& id);
     /// The basis parameter "degree" and the model parameter "delays".
@@ -83,6 +86,7 @@ private:
     int outputs_ = 1;
     int inputs_ = 1;
     std::shared_ptr<const koopman::Session> session_;
+    koopman::MachineRate rate_;
     bool refused_ = false;
 };
 

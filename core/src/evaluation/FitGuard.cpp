@@ -29,12 +29,15 @@ std::string dimensionsText(const ModelDimensions& d) {
     return text;
 }
 
-std::string timeRefusal(const GuardVerdict& v, double maxSeconds) {
+std::string timeRefusal(const GuardVerdict& v, const MachineRate& rate, double maxSeconds) {
+    const char* whose = rate.source == "nominal"              ? "the nominal"
+                        : rate.source == "KOOPMAN_FLOPS_RATE" ? "KOOPMAN_FLOPS_RATE's"
+                                                              : "this machine's measured";
     char text[256];
     std::snprintf(text, sizeof text,
-                  "fit needs about %.3g floating-point operations, %.0f s at the nominal "
-                  "%.0f GFLOP/s, over the time limit of %.0f s",
-                  v.estimate.flops, v.seconds, kNominalFlopsPerSecond / 1e9, maxSeconds);
+                  "fit needs about %.3g floating-point operations, %.0f s at %s "
+                  "%.3g GFLOP/s, over the time limit of %.0f s",
+                  v.estimate.flops, v.seconds, whose, rate.flopsPerSecond / 1e9, maxSeconds);
     return std::string(text) + " (" + dimensionsText(v.dims) +
            "); use a smaller degree or a sparser basis (sparse-fourier), or raise the time limit";
 }
@@ -70,7 +73,7 @@ GuardVerdict assessFit(const FitSizes& sizes, const FitRequest& request,
     v.dims = fit.model->dimensions(fit.config, fit.basis);
     v.estimate =
         fit.model->estimate(fit.config, v.dims, sizes.trainingPairs, sizes.evaluatedSamples);
-    v.seconds = estimatedSeconds(v.estimate.flops);
+    v.seconds = estimatedSeconds(v.estimate.flops, request.rate.flopsPerSecond);
 
     // Memory: a shared budget when given (parallel sweep cells), else the request's own limit
     // or what the machine has. A fit over the request's own limit is refused even when the
@@ -102,7 +105,7 @@ GuardVerdict assessFit(const FitSizes& sizes, const FitRequest& request,
     // basis is an eigen-decomposition of a K x K matrix). Refuse it with the numbers.
     if (request.maxSeconds > 0.0 && v.seconds > request.maxSeconds) {
         v.decision = GuardDecision::RefusedTime;
-        v.reason = timeRefusal(v, request.maxSeconds);
+        v.reason = timeRefusal(v, request.rate, request.maxSeconds);
     }
     return v;
 }

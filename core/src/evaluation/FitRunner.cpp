@@ -7,6 +7,7 @@
 #include "koopman/evaluation/FitStatusOf.h"
 #include "koopman/evaluation/MemoryBudget.h"
 #include "koopman/lifting/Dimensions.h"
+#include "koopman/models/FitProgress.h"
 #include "koopman/models/StateSpaceModel.h"
 
 #include <chrono>
@@ -101,7 +102,11 @@ PartSetScore validate(const Session& session, const ModelConfig& config,
     try {
         const Scaling scaling = Scaling::fromParts(split.fit, session.inputs, session.outputs);
         std::unique_ptr<Model> model = modelFactory.create(config, basisFactory);
-        model->fit(scaled(scaling, split.fit), cancel);
+        {
+            const FitProgressStage stage("validation fit");
+            model->fit(scaled(scaling, split.fit), cancel);
+        }
+        const FitProgressStage stage("validation scoring");
         return scoreFreeRun(*model, scaled(scaling, split.holdout));
     } catch (...) {
         std::string reason;
@@ -153,6 +158,7 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
     const GuardVerdict verdict = assessFit(fitSizes(session, assessed), assessed, plugins, guard);
     out.dims = verdict.dims;
     out.estimate = verdict.estimate;
+    out.rate = request.rate;
     if (verdict.refused()) {
         out.status = FitStatus::Refused;
         out.reason = verdict.reason;
@@ -174,7 +180,10 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
     try {
         std::shared_ptr<Model> model = modelFactory.create(out.config, basisFactory);
         const auto start = std::chrono::steady_clock::now();
-        model->fit(scaledTrain, cancel);
+        {
+            const FitProgressStage stage("fit");
+            model->fit(scaledTrain, cancel);
+        }
         out.fitSeconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         // The SSM's order (and what follows from it) is known only now; a model that does
@@ -184,6 +193,7 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
             out.dims = fitted;
         else if (fitted.order)
             out.dims.order = fitted.order;
+        const FitProgressStage scoring("scoring");
         out.train = scoreFreeRun(*model, scaledTrain);
         out.test = scoreFreeRun(*model, scaledTest);
         if (request.horizon > 0) {
@@ -253,7 +263,9 @@ nlohmann::json FitOutcome::toJson() const {
         j["reason"] = reason;
     j["estimate"] = {{"bytes", estimate.bytes},
                      {"flops", estimate.flops},
-                     {"seconds", estimatedSeconds(estimate.flops)},
+                     {"seconds", estimatedSeconds(estimate.flops, rate.flopsPerSecond)},
+                     {"flops_per_second", rate.flopsPerSecond},
+                     {"rate_source", rate.source},
                      {"breakdown", estimate.breakdown}};
     if (!warnings.empty())
         j["warnings"] = warnings;

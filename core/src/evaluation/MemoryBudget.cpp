@@ -13,8 +13,6 @@
 
 namespace koopman {
 
-double estimatedSeconds(double flops) { return flops / kNominalFlopsPerSecond; }
-
 std::string formatBytes(double bytes) {
     static const std::array<const char*, 6> units{"bytes", "KiB", "MiB", "GiB", "TiB", "PiB"};
     std::size_t unit = 0;

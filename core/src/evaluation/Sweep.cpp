@@ -267,8 +267,11 @@ SweepResult runSweep(const Session& session, const SweepRequest& request,
     // oversubscribes the machine and a sweep of one cell at a time uses every core.
     const int workers = std::max(
         1, std::min(workerCount(request.jobs), static_cast<int>(result.cells.size())));
-    const ScopedBlasThreads cellBlasThreads(
-        std::min(blasThreads(), blasThreadsPerCell(workerCount(0), workers)));
+    const int cellThreads = std::min(blasThreads(), blasThreadsPerCell(workerCount(0), workers));
+    const ScopedBlasThreads cellBlasThreads(cellThreads);
+    // The machine's rate was measured on every core; a cell gets its share of them.
+    MachineRate cellRate = request.rate;
+    cellRate.flopsPerSecond *= double(cellThreads) / double(std::max(1, workerCount(0)));
 
     // One runFit per cell does both fits of METHOD.md §8: the hold-out fit that ranks the
     // degree (test parts never take part) and the fit on all training data whose numbers
@@ -280,6 +283,7 @@ SweepResult runSweep(const Session& session, const SweepRequest& request,
         fit.config = configOf(cell, request.common);
         fit.maxMemoryBytes = request.maxMemoryBytes;
         fit.maxSeconds = request.maxSeconds;
+        fit.rate = cellRate;
         fit.validationFraction = request.validationFraction;
         fit.horizon = request.horizon;
         cell.outcome = guardedFit(session, fit, plugins, budget, cancel);

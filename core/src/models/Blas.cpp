@@ -262,4 +262,10 @@ bool choleskySolve(Matrix&& a, Matrix& b) {
                           b.data(), n) == 0;
 }
 
+std::string libraryInfo() {
+    const char* config = openblas_get_config();
+    const char* core = openblas_get_corename();
+    return std::string(config ? config : "OpenBLAS") + " (" + (core ? core : "unknown core") + ")";
+}
+
 } // namespace koopman::blas

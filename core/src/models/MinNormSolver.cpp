@@ -2,6 +2,7 @@
 
 #include "koopman/Error.h"
 #include "koopman/models/Blas.h"
+#include "koopman/models/FitProgress.h"
 
 #include <Eigen/Cholesky>
 
@@ -63,8 +64,10 @@ Matrix fitGramForm(const RegressionProblem& problem, const LeastSquaresOptions& 
         problem.regressorBlock(first, count, r);
         problem.targetBlock(first, count, t);
         acc.add(r, t);
+        reportFitProgress(double(first + count), double(problem.rows()));
     }
     throwIfCancelled(options.cancel);
+    const FitProgressStage solving("solving"); // one LAPACK call: no progress inside it
     return solveGram(acc.gram(), acc.cross(), options.ridge).transpose();
 }
 
@@ -86,6 +89,10 @@ Matrix fitKernelForm(const RegressionProblem& problem, const LeastSquaresOptions
         }
         throwIfCancelled(options.cancel);
         blas::syrkLower(blas::Op::None, ri, kernel.block(i0, i0, ni, ni), 0.0);
+        // Block row i of the lower triangle costs in proportion to i + 1 blocks.
+        const double blocksDone = double(i0 + ni) / double(block);
+        const double blocksAll = double(k) / double(block);
+        reportFitProgress(blocksDone * (blocksDone + 1.0), blocksAll * (blocksAll + 1.0));
     }
 
     // X = (R Rᵀ)⁺ T. T is gathered whole: it is K x targetDim, the size of X anyway.
@@ -97,7 +104,10 @@ Matrix fitKernelForm(const RegressionProblem& problem, const LeastSquaresOptions
         targets.middleRows(i0, ni) = t;
     }
     throwIfCancelled(options.cancel);
-    const Matrix x = solveGram(kernel, targets, options.ridge);
+    const Matrix x = [&] {
+        const FitProgressStage solving("solving"); // one LAPACK call: no progress inside it
+        return solveGram(kernel, targets, options.ridge);
+    }();
 
     Matrix w = Matrix::Zero(problem.targetDim(), problem.regressorDim());
     for (Index i0 = 0; i0 < k; i0 += block) {

@@ -21,3 +21,6 @@ foreach(plugin kw_basis_monomial kw_basis_gaussian kw_model_linear kw_model_ssm)
         add_dependencies(test_parameter_options_cli ${plugin})
     endif()
 endforeach()
+
+# The progress line of long fits and sweeps.
+kw_add_test(test_progress_line SOURCES ProgressLineTest.cpp LIBS koopman_cli LABELS app cli)

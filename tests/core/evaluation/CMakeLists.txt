@@ -11,7 +11,11 @@ kw_add_test(test_fit_status SOURCES FitStatusTest.cpp ScriptedModel.h LIBS koopm
             LABELS core evaluation)
 kw_add_test(test_memory_budget SOURCES MemoryBudgetTest.cpp LIBS koopman_evaluation
             LABELS core evaluation)
+kw_add_test(test_machine_rate SOURCES MachineRateTest.cpp LIBS koopman_evaluation
+            LABELS core evaluation)
 kw_add_test(test_fit_runner SOURCES FitRunnerTest.cpp ScriptedModel.h PluginFixture.h
+            LIBS koopman_evaluation koopman_registry LABELS core evaluation)
+kw_add_test(test_fit_progress SOURCES FitProgressTest.cpp PluginFixture.h
             LIBS koopman_evaluation koopman_registry LABELS core evaluation)
 kw_add_test(test_fit_guard SOURCES FitGuardTest.cpp PluginFixture.h
             LIBS koopman_evaluation koopman_registry LABELS core evaluation)
@@ -26,5 +30,6 @@ foreach(plugin kw_basis_monomial kw_basis_hermite kw_basis_gaussian kw_basis_fou
         add_dependencies(test_fit_runner ${plugin})
         add_dependencies(test_conformance ${plugin})
         add_dependencies(test_fit_guard ${plugin})
+        add_dependencies(test_fit_progress ${plugin})
     endif()
 endforeach()

@@ -156,6 +156,34 @@ private slots:
         QCOMPARE(guard, QStringLiteral("degree (ρ): expected an integer in 1…12, got 20"));
         QCOMPARE(fit, guard);
     }
+
+    void theTimeVerdictFollowsTheRequestsRate() {
+        FitRequest r = request("fourier", "nonlinear", 1);
+        const koopman::GuardVerdict nominal = koopman::assessFit(session_, r, plugins_->lookup());
+        QCOMPARE(nominal.seconds, nominal.estimate.flops / koopman::kNominalFlopsPerSecond);
+        // A limit between the two estimates: refused at the nominal rate, not at a measured
+        // rate a thousand times higher.
+        r.maxSeconds = nominal.seconds / 10.0;
+        const koopman::GuardVerdict slow = koopman::assessFit(session_, r, plugins_->lookup());
+        QCOMPARE(slow.decision, GuardDecision::RefusedTime);
+        QVERIFY2(slow.reason.find("at the nominal 2 GFLOP/s") != std::string::npos,
+                 slow.reason.c_str());
+        r.rate = {1000.0 * koopman::kNominalFlopsPerSecond, "measured"};
+        const koopman::GuardVerdict fast = koopman::assessFit(session_, r, plugins_->lookup());
+        QCOMPARE(fast.decision, GuardDecision::Fit);
+        QCOMPARE(fast.seconds, nominal.seconds / 1000.0);
+        const koopman::FitOutcome outcome = koopman::runFit(session_, r, plugins_->lookup());
+        QCOMPARE(outcome.status == FitStatus::Refused, false);
+        QCOMPARE(outcome.toJson()["estimate"]["flops_per_second"].get<double>(), 2e12);
+        QCOMPARE(outcome.toJson()["estimate"]["rate_source"].get<std::string>(),
+                 std::string("measured"));
+        r.rate.flopsPerSecond = 0.5 * koopman::kNominalFlopsPerSecond; // slower than nominal
+        r.maxSeconds = nominal.seconds * 1.5;
+        const koopman::GuardVerdict slower = koopman::assessFit(session_, r, plugins_->lookup());
+        QCOMPARE(slower.decision, GuardDecision::RefusedTime);
+        QVERIFY2(slower.reason.find("this machine's measured 1 GFLOP/s") != std::string::npos,
+                 slower.reason.c_str());
+    }
 };
 
 QTEST_GUILESS_MAIN(FitGuardTest)

@@ -14,6 +14,8 @@
 
 #include <QtTest>
 
+#include <thread>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -42,8 +44,14 @@ SweepRequest smallRequest() {
 }
 
 /// The cell's JSON without the wall-clock field, for comparisons between runs.
+/// A cell's JSON without what depends on the clock or on how many cells shared the cores
+/// (the measured time, and the cell's share of the machine's rate with the seconds at it).
 nlohmann::json withoutTimes(nlohmann::json j) {
     j.erase("fit_seconds");
+    if (j.contains("estimate")) {
+        j["estimate"].erase("seconds");
+        j["estimate"].erase("flops_per_second");
+    }
     return j;
 }
 
@@ -220,6 +228,25 @@ private slots:
         for (std::size_t i = 0; i < serial.cells.size(); ++i)
             QCOMPARE(QString::fromStdString(withoutTimes(serial.cellJson(serial.cells[i])).dump()),
                      QString::fromStdString(withoutTimes(small_.cellJson(small_.cells[i])).dump()));
+    }
+
+    void eachCellIsEstimatedAtItsShareOfTheRate() {
+        const int cores = std::max(1u, std::thread::hardware_concurrency());
+        for (const int jobs : {1, 2}) {
+            SweepRequest r = smallRequest();
+            r.jobs = jobs;
+            r.rate = {8e9, "measured"};
+            const SweepResult result = run(r);
+            const int workers = std::min<int>(jobs, int(result.cells.size()));
+            const double share =
+                double(std::min(koopman::blasThreads(), koopman::blasThreadsPerCell(cores, workers))) /
+                double(cores);
+            for (const auto& cell : result.cells) {
+                QCOMPARE(cell.outcome.rate.flopsPerSecond, 8e9 * share);
+                QCOMPARE(cell.outcome.toJson()["estimate"]["seconds"].get<double>(),
+                         cell.outcome.estimate.flops / (8e9 * share));
+            }
+        }
     }
 
     void progressCountsEveryCell() {

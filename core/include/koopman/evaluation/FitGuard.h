@@ -28,7 +28,7 @@ struct FitSizes {
 enum class GuardDecision {
     Fit,           ///< go ahead (a fit sharing a budget may still wait for memory)
     RefusedMemory, ///< the estimate exceeds the memory that can ever be reserved
-    RefusedTime,   ///< the estimated work exceeds the time limit at the nominal rate
+    RefusedTime,   ///< the estimated work exceeds the time limit at the request's rate
 };
 
 /// @brief What the guard says about one fit, with the numbers behind it.
@@ -36,7 +36,7 @@ struct GuardVerdict {
     GuardDecision decision = GuardDecision::Fit;
     ModelDimensions dims;
     ResourceEstimate estimate;
-    double seconds = 0.0;        ///< estimate.flops at kNominalFlopsPerSecond
+    double seconds = 0.0;        ///< estimate.flops at the request's rate
     double availableBytes = 0.0; ///< the memory the fit is measured against
     std::string reason;          ///< the one-line refusal; empty for Fit
 

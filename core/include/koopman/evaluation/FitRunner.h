@@ -1,5 +1,6 @@
 #pragma once
 #include "koopman/data/Session.h"
+#include "koopman/evaluation/MachineRate.h"
 #include "koopman/evaluation/Score.h"
 #include "koopman/lifting/BasisFactory.h"
 #include "koopman/models/Model.h"
@@ -38,9 +39,12 @@ struct FitRequest {
     ModelConfig config;          ///< inputs/outputs are filled from the session
     int horizon = 0;             ///< h-step-ahead NRMSE as well when > 0
     double maxMemoryBytes = 0.0; ///< 0: what the machine has available
-    /// The time guard: a fit whose estimated work takes longer than this at the nominal rate
-    /// (kNominalFlopsPerSecond, deliberately conservative) is refused; 0: no limit.
-    double maxSeconds = 600.0;
+    /// The time guard: a fit whose estimated work takes longer than this at `rate` is
+    /// refused; 0 (the default): no limit, a fit the user asked for runs, with progress.
+    double maxSeconds = 0.0;
+    /// The rate that turns the estimated work into seconds: the host's measured rate
+    /// (machineRate) where it measured one, else the nominal 2 GFLOP/s.
+    MachineRate rate;
     double validationFraction = 0.0; ///< > 0: fit on the first 1−F of each training part and
                                      ///< score the last F (METHOD.md §8) into `validation`
 };
@@ -57,6 +61,7 @@ struct FitOutcome {
     std::optional<PartSetScore> testAhead;
     std::optional<PartSetScore> validation;
     ResourceEstimate estimate;
+    MachineRate rate;                   ///< the rate estimate.seconds was computed at
     double fitSeconds = 0.0;
     std::shared_ptr<Model> model;       ///< null when refused or failed
     Scaling scaling;

@@ -2,6 +2,7 @@
 /// @file MemoryBudget.h
 /// @brief The memory and time guard of a fit: one budget of bytes shared by every fit that
 /// runs at the same time, so that parallel sweep cells never push the machine into swap.
+#include "koopman/evaluation/MachineRate.h"
 #include "koopman/models/Model.h"
 #include "koopman/models/ModelConfig.h"
 
@@ -11,13 +12,8 @@
 
 namespace koopman {
 
-/// The rate the time estimate assumes: a conservative 2 GFLOP/s for one fit on one core.
-constexpr double kNominalFlopsPerSecond = 2e9;
 /// Share of MemAvailable a budget takes when the user sets no memory limit.
 constexpr double kDefaultMemoryFraction = 0.7;
-
-/// Seconds a fit of `flops` operations takes at kNominalFlopsPerSecond.
-[[nodiscard]] double estimatedSeconds(double flops);
 
 /// "49.2 GiB", "512 MiB", "930 bytes": binary units, three significant digits.
 [[nodiscard]] std::string formatBytes(double bytes);

@@ -33,7 +33,11 @@ struct SweepRequest {
     double validationFraction = 0.2; ///< F of METHOD.md §8, in (0, 1)
     int horizon = 0;                 ///< h-step-ahead NRMSE as well when > 0
     double maxMemoryBytes = 0.0;     ///< 0: what the machine has available
-    double maxSeconds = 600.0;       ///< per cell, at the nominal rate (FitRequest::maxSeconds)
+    /// Per cell (FitRequest::maxSeconds): an unattended sweep cannot run for days; 0: none.
+    double maxSeconds = 600.0;
+    /// The machine's rate on every core (machineRate); each cell's time estimate uses the
+    /// share of it that its BLAS threads get.
+    MachineRate rate;
     int jobs = 0;                    ///< worker threads; 0: all cores
     /// Ridge, rollout, SSM order and extra basis parameters (seed, sigma) shared by every
     /// cell; model, basis, degree and delays are set per cell.

@@ -7,6 +7,7 @@
 #include "koopman/Types.h"
 
 #include <functional>
+#include <string>
 
 namespace koopman::blas {
 
@@ -47,5 +48,9 @@ using SpectralWeights = std::function<Vector(const Vector& ascendingEigenvalues)
 /// DPOTRS), overwriting `b` with X. False (b unchanged) when A is not numerically positive
 /// definite; `a` is consumed.
 [[nodiscard]] bool choleskySolve(Matrix&& a, Matrix& b);
+
+/// The BLAS library's own description (OpenBLAS: version, build options and the CPU kernel
+/// it dispatched to), for provenance and for keying measurements of its speed.
+[[nodiscard]] std::string libraryInfo();
 
 } // namespace koopman::blas

@@ -14,8 +14,11 @@
 #include <QCommandLineParser>
 #include <QDir>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace kwcli {
 
@@ -39,6 +42,8 @@ void addSweepOptions(QCommandLineParser& p, const ParameterOptions& parameters) 
     opt("bases", "Basis plugin ids, comma-separated (monomial,hermite,...).", "B,...");
     opt("models", "Model plugin ids, comma-separated (linear,bilinear,nonlinear[,ssm]).", "M,...");
     opt("degrees", "Degrees rho to sweep: P or P1-P2, within every swept basis's bounds.", "P1-P2");
+    opt("ridges", "Ridge values lambda to sweep as one more grid dimension, e.g. 0,1e-6,1e-3 "
+                  "(the hold-out picks the best degree and lambda; instead of --ridge).", "L1,L2,...");
     opt("delays", "Delay counts d: D or D1-D2 (default 1), within every swept model's bounds.",
         "D1-D2");
     opt("baseline", "Add one baseline model per delay count (ssm).", "MODEL");
@@ -79,6 +84,22 @@ std::vector<std::string> toStd(const QStringList& list) {
     return out;
 }
 
+/// "0,1e-6,1e-3" as λ values: finite, >= 0, no repeats (a repeated λ would be the same cell).
+std::vector<double> ridgeList(const QString& text) {
+    std::vector<double> values;
+    for (const QString& item : text.split(QLatin1Char(','))) {
+        bool ok = false;
+        const double lambda = item.trimmed().toDouble(&ok);
+        if (!ok || !std::isfinite(lambda) || lambda < 0.0)
+            throw CliError("--ridges: expected a comma-separated list of numbers >= 0 (λ), got '" +
+                           item.trimmed().toStdString() + "' in '" + text.toStdString() + "'");
+        if (std::find(values.begin(), values.end(), lambda) != values.end())
+            throw CliError("--ridges: λ = " + item.trimmed().toStdString() + " is listed twice");
+        values.push_back(lambda);
+    }
+    return values;
+}
+
 koopman::SweepRequest requestFrom(const QCommandLineParser& p, const ParameterOptions& parameters,
                                   const kw::PluginRegistry& reg) {
     for (const char* required : {"models", "degrees"})
@@ -99,6 +120,10 @@ koopman::SweepRequest requestFrom(const QCommandLineParser& p, const ParameterOp
     r.bases = toStd(bases);
     std::tie(r.degreeFrom, r.degreeTo) = rangeOption(p, QStringLiteral("degrees"), {1, 1});
     std::tie(r.delaysFrom, r.delaysTo) = rangeOption(p, QStringLiteral("delays"), {1, 1});
+    if (p.isSet(QStringLiteral("ridges")))
+        r.ridges = ridgeList(p.value(QStringLiteral("ridges")));
+    if (p.isSet(QStringLiteral("ridges")) && p.isSet(QStringLiteral("ridge")))
+        throw CliError("--ridge and --ridges: give one λ or a list of them, not both");
     if (p.isSet(QStringLiteral("baseline"))) {
         const QString id = p.value(QStringLiteral("baseline"));
         checkIds({id}, reg, "model", "baseline");

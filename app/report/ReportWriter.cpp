@@ -4,6 +4,7 @@
 #include "report/NrmseBarChart.h"
 #include "report/Provenance.h"
 #include "report/ResultsCsv.h"
+#include "report/RidgePathPlot.h"
 #include "report/SweepTables.h"
 #include "report/TracePlot.h"
 
@@ -24,6 +25,7 @@ std::string barChart(bool prediction, int delays) {
     return std::string(prediction ? "fig-prediction-nrmse-d" : "fig-modeling-nrmse-d") +
            std::to_string(delays);
 }
+std::string ridgePath(int delays) { return "fig-ridge-path-d" + std::to_string(delays); }
 std::string traces(const std::string& modelId) {
     std::string name = modelDisplayName(modelId);
     std::transform(name.begin(), name.end(), name.begin(),
@@ -74,6 +76,15 @@ void writeFigures(ReportFiles& files, const koopman::SweepResult& result,
             fillNrmseBarChart(&plot, result, d, prediction);
             const auto base = files.folder / reportfile::barChart(prediction, d);
             savePlot(&plot, base, options.figureWidth, options.figureHeight);
+            files.files.push_back(base.string() + ".png");
+            files.files.push_back(base.string() + ".pdf");
+        }
+        if (!result.request.ridges.empty()) { // the regularization path of a λ grid
+            fillRidgePathPlot(&plot, result, d);
+            const auto base = files.folder / reportfile::ridgePath(d);
+            const int panels = std::max<int>(1, int(koopmanModels(result).size()));
+            savePlot(&plot, base, options.figureWidth,
+                     options.figureHeight / 2 + options.figureHeight / 2 * panels);
             files.files.push_back(base.string() + ".png");
             files.files.push_back(base.string() + ".pdf");
         }

@@ -40,6 +40,8 @@ inline constexpr const char* tablesMd = "tables.md";
 inline constexpr const char* tablesTex = "tables.tex";
 /// "fig-modeling-nrmse-d1", "fig-prediction-nrmse-d1" (+ .png, .pdf)
 [[nodiscard]] std::string barChart(bool prediction, int delays);
+/// "fig-ridge-path-d1" (+ .png, .pdf): only for a sweep with a λ grid (--ridges)
+[[nodiscard]] std::string ridgePath(int delays);
 /// "fig-traces-klm", "fig-traces-ssm" (+ .png, .pdf)
 [[nodiscard]] std::string traces(const std::string& modelId);
 } // namespace reportfile

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <map>
 #include <memory>
@@ -49,11 +50,17 @@ void checkRequest(const SweepRequest& r, const PluginLookup& plugins) {
                          std::to_string(r.validationFraction));
     if (r.horizon < 0)
         throw InputError("sweep: horizon must be >= 0");
+    for (const double lambda : r.ridges)
+        if (!(lambda >= 0.0) || !std::isfinite(lambda))
+            throw InputError("sweep: ridge (λ) values must be finite and >= 0, got " +
+                             std::to_string(lambda));
 }
 
-/// The cells in the documented order: delays, model, basis, degree; baselines last per d.
+/// The cells in the documented order: delays, model, basis, degree, λ; baselines last per d.
 std::vector<SweepCell> planCells(const SweepRequest& r, const PluginLookup& plugins) {
     std::vector<SweepCell> cells;
+    const std::vector<double> ridges = r.ridges.empty() ? std::vector<double>{r.common.ridge}
+                                                        : r.ridges;
     for (int d = r.delaysFrom; d <= r.delaysTo; ++d) {
         bool baselineDone = false;
         const auto addBaseline = [&](const std::string& id) {
@@ -70,14 +77,17 @@ std::vector<SweepCell> planCells(const SweepRequest& r, const PluginLookup& plug
             if (!plugins.model(model)->needsBasis())
                 continue;
             for (const auto& basis : r.bases)
-                for (int rho = r.degreeFrom; rho <= r.degreeTo; ++rho) {
-                    SweepCell c;
-                    c.basis = basis;
-                    c.model = model;
-                    c.degree = rho;
-                    c.delays = d;
-                    cells.push_back(std::move(c));
-                }
+                for (int rho = r.degreeFrom; rho <= r.degreeTo; ++rho)
+                    for (const double lambda : ridges) {
+                        SweepCell c;
+                        c.basis = basis;
+                        c.model = model;
+                        c.degree = rho;
+                        c.ridge = lambda;
+                        c.ridgeSwept = !r.ridges.empty();
+                        c.delays = d;
+                        cells.push_back(std::move(c));
+                    }
         }
         // A basis-free model among the models is a baseline too (one per delay count).
         for (const auto& model : r.models)
@@ -93,6 +103,8 @@ ModelConfig configOf(const SweepCell& cell, const ModelConfig& common) {
     ModelConfig c = common;
     c.model = cell.model;
     c.delays = cell.delays;
+    if (!cell.baseline)
+        c.ridge = cell.ridge;
     if (cell.baseline) {
         c.basis.clear();
         c.basisParams = nlohmann::json::object();
@@ -123,14 +135,18 @@ FitOutcome guardedFit(const Session& session, const FitRequest& request,
 }
 
 /// The ranking of METHOD.md §8: lower validation NRMSE wins; on a tie the lower degree
-/// (the simpler model). A total order, so the choice never depends on which thread finished
-/// first.
+/// (the simpler model), then the larger λ (the more regularized one). A total order, so the
+/// choice never depends on which thread finished first.
 bool ranksBefore(const SweepCell& a, const SweepCell& b) {
     const auto sa = a.validationNrmse();
     const auto sb = b.validationNrmse();
     if (!sa || !sb)
         return sa.has_value(); // a cell without a validation NRMSE never wins
-    return *sa < *sb || (*sa == *sb && a.degree < b.degree);
+    if (*sa != *sb)
+        return *sa < *sb;
+    if (a.degree != b.degree)
+        return a.degree < b.degree;
+    return a.ridge > b.ridge;
 }
 
 using GroupKey = std::tuple<std::string, std::string, int>;
@@ -145,10 +161,14 @@ nlohmann::json optionalJson(const std::optional<double>& v) {
 
 std::string SweepCell::label() const {
     std::ostringstream s;
-    if (baseline)
+    if (baseline) {
         s << model << " d=" << delays;
-    else
-        s << basis << "/" << model << " degree=" << degree << " d=" << delays;
+    } else {
+        s << basis << "/" << model << " degree=" << degree;
+        if (ridgeSwept)
+            s << " λ=" << ridge;
+        s << " d=" << delays;
+    }
     return s.str();
 }
 
@@ -229,6 +249,7 @@ nlohmann::json toJson(const SweepRequest& r) {
             {"models", r.models},
             {"degrees", {r.degreeFrom, r.degreeTo}},
             {"delays", {r.delaysFrom, r.delaysTo}},
+            {"ridges", r.ridges},
             {"baseline", r.ssmBaseline ? nlohmann::json(r.baselineModel) : nlohmann::json(nullptr)},
             {"validation_fraction", r.validationFraction},
             {"horizon", r.horizon},

@@ -80,6 +80,31 @@ private slots:
         QVERIFY(QFileInfo::exists(folder + "/fig-prediction-nrmse-d1.png"));
     }
 
+    void aRidgeGridGetsItsPathFigure() {
+        QTemporaryDir dir;
+        const QString folder = dir.filePath("rep");
+        const Run r = sweep({"--bases", "monomial,hermite", "--models", "linear,nonlinear",
+                             "--degrees", "1-2", "--ridges", "0,1e-6,1e-2", "--baseline", "ssm",
+                             "--report", folder, "--json"});
+        QVERIFY2(r.code == 0, r.err.constData());
+        const auto j = nlohmann::json::parse(r.out.toStdString());
+        QCOMPARE(j["results"].size(), std::size_t(2 * 2 * 2 * 3 + 1));
+        QCOMPARE(j["request"]["ridges"], nlohmann::json::parse("[0, 1e-6, 1e-2]"));
+        QCOMPARE(j["results"][1]["ridge"].get<double>(), 1e-6);
+        QVERIFY(QFileInfo::exists(folder + "/fig-ridge-path-d1.png"));
+        QVERIFY(QFileInfo::exists(folder + "/fig-ridge-path-d1.pdf"));
+        QVERIFY(QFileInfo(folder + "/fig-ridge-path-d1.png").size() > 5000);
+    }
+
+    void noRidgeGridNoPathFigure() {
+        QTemporaryDir dir;
+        const QString folder = dir.filePath("rep");
+        const Run r = sweep({"--bases", "monomial", "--models", "linear", "--degrees", "1",
+                             "--report", folder});
+        QVERIFY2(r.code == 0, r.err.constData());
+        QVERIFY(!QFileInfo::exists(folder + "/fig-ridge-path-d1.png"));
+    }
+
     void badValuesNameTheOption_data() {
         QTest::addColumn<QStringList>("args");
         QTest::addColumn<QString>("named");
@@ -104,6 +129,11 @@ private slots:
         QTest::newRow("delays") << with("--delays", "2-1") << "--delays";
         QTest::newRow("baseline with basis") << with("--baseline", "linear") << "--baseline";
         QTest::newRow("horizon") << with("--horizon", "-3") << "--horizon";
+        QTest::newRow("ridges negative") << with("--ridges", "0,-1e-3") << "--ridges";
+        QTest::newRow("ridges text") << with("--ridges", "0,small") << "--ridges";
+        QTest::newRow("ridges repeated") << with("--ridges", "1e-3,0.001") << "--ridges";
+        QTest::newRow("ridge and ridges") << (with("--ridges", "0,1") << "--ridge" << "1")
+                                          << "--ridges";
         QTest::newRow("missing degrees") << QStringList{"--bases", "monomial", "--models", "linear"}
                                          << "--degrees";
     }

@@ -43,7 +43,6 @@ SweepRequest smallRequest() {
     return r;
 }
 
-/// The cell's JSON without the wall-clock field, for comparisons between runs.
 /// A cell's JSON without what depends on the clock or on how many cells shared the cores
 /// (the measured time, and the cell's share of the machine's rate with the seconds at it).
 nlohmann::json withoutTimes(nlohmann::json j) {
@@ -129,6 +128,51 @@ private slots:
             // The validation score is a real hold-out: fewer samples than the training set.
             QVERIFY(best->outcome.validation->samples < best->outcome.train.samples);
         }
+    }
+
+    void ridgesAreOneMoreGridDimension() {
+        SweepRequest r;
+        r.bases = {"monomial"};
+        r.models = {"bilinear"};
+        r.degreeFrom = 1;
+        r.degreeTo = 2;
+        r.ridges = {0.0, 1e-4, 1e-1, 10.0};
+        r.ssmBaseline = true;
+        const SweepResult result = run(r);
+        QCOMPARE(result.cells.size(), std::size_t(2 * 4 + 1));
+        QCOMPARE(QString::fromStdString(result.cells[1].label()),
+                 QStringLiteral("monomial/bilinear degree=1 λ=0.0001 d=1"));
+        QCOMPARE(result.toJson()["request"]["ridges"].size(), std::size_t(4));
+        // Each cell is the fit of its own λ, validation included.
+        const SweepCell* best = nullptr;
+        for (const auto& c : result.cells) {
+            if (c.baseline)
+                continue;
+            QCOMPARE(c.outcome.config.ridge, c.ridge);
+            koopman::FitRequest fit;
+            fit.config.model = c.model;
+            fit.config.basis = c.basis;
+            fit.config.basisParams = {{"degree", c.degree}};
+            fit.config.ridge = c.ridge;
+            fit.validationFraction = r.validationFraction;
+            const auto alone = koopman::runFit(session_, fit, lookup_);
+            QCOMPARE(c.validationNrmse().has_value(),
+                     alone.validation && alone.validation->status == FitStatus::Ok &&
+                         alone.validation->nrmse.has_value());
+            if (c.validationNrmse())
+                KW_EXPECT_NEAR(*c.validationNrmse(), *alone.validation->nrmse, 1e-12);
+            if (c.best) {
+                QVERIFY(!best); // one best (ρ, λ) per basis and model
+                best = &c;
+            }
+        }
+        // The hold-out's pick is the smallest validation NRMSE over every (ρ, λ).
+        QVERIFY(best);
+        for (const auto& c : result.cells)
+            if (!c.baseline && c.validationNrmse())
+                QVERIFY(*best->validationNrmse() <= *c.validationNrmse());
+        // A larger λ shrinks the weights: the most regularized fit differs from the min-norm one.
+        QVERIFY(result.cells[0].outcome.test.nrmse != result.cells[3].outcome.test.nrmse);
     }
 
     void cellNumbersEqualFit() {
@@ -328,6 +372,8 @@ private slots:
                                              << "delay range (d)";
         QTest::newRow("validation 0") << "validation"
                                       << "validation fraction";
+        QTest::newRow("negative ridge") << "ridges"
+                                        << "ridge (λ) values must be finite and >= 0";
     }
     void badRequestsNameTheParameter() {
         QFETCH(QString, field);
@@ -341,6 +387,8 @@ private slots:
             std::tie(r.degreeFrom, r.degreeTo) = std::make_pair(3, 2);
         else if (field == "delays")
             std::tie(r.delaysFrom, r.delaysTo) = std::make_pair(2, 1);
+        else if (field == "ridges")
+            r.ridges = {0.0, -1e-3};
         else
             r.validationFraction = 0.0;
         try {

@@ -28,6 +28,9 @@ struct SweepRequest {
     int degreeTo = 1;                ///< ρ2 (inclusive)
     int delaysFrom = 1;              ///< d1
     int delaysTo = 1;                ///< d2 (inclusive)
+    /// λ values to sweep as one more grid dimension: Algorithm 1's hold-out picks the best
+    /// (ρ, λ) of each basis, model and d. Empty: common.ridge alone (no λ in the labels).
+    std::vector<double> ridges;
     bool ssmBaseline = false;        ///< one SSM cell per delay count
     std::string baselineModel = "ssm"; ///< plugin id of the baseline
     double validationFraction = 0.2; ///< F of METHOD.md §8, in (0, 1)
@@ -51,6 +54,8 @@ struct SweepCell {
     std::string model;
     int degree = 0;     ///< 0 for the baseline (no basis)
     int delays = 1;
+    double ridge = 0.0;      ///< λ of this cell (common.ridge when no ridges are swept)
+    bool ridgeSwept = false; ///< the sweep has a λ grid: the label names λ
     bool baseline = false;
     bool best = false;  ///< the selected degree of its (basis, model, delays) group
     /// runFit with validationFraction F: train/test numbers of the fit on all training data
@@ -58,7 +63,7 @@ struct SweepCell {
     /// the best cells and the baselines (what a report's traces need).
     FitOutcome outcome;
 
-    /// "monomial/linear ρ=2 d=1", "ssm d=1".
+    /// "monomial/linear degree=2 d=1", "monomial/linear degree=2 λ=1e-06 d=1", "ssm d=1".
     [[nodiscard]] std::string label() const;
     /// The validation NRMSE that ranks the cell; null when the validation fit was refused,
     /// failed, diverged or has no NRMSE (such a cell never wins).

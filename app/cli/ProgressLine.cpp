@@ -50,12 +50,16 @@ void ProgressLine::update(const std::string& what, double fraction) {
     if (!enabled_)
         return;
     const Clock::time_point now = Clock::now();
-    if (fraction < lastFraction_)
+    const bool newStage = fraction < lastFraction_;
+    if (newStage)
         stageStart_ = now;
     lastFraction_ = fraction;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
     const double stage = std::chrono::duration<double>(now - stageStart_).count();
-    if (now - start_ < showAfter_ || (drawn_ && now - lastDraw_ < std::chrono::milliseconds(100)))
+    // At most ten redraws a second, but a new stage always shows (a solve has no reports
+    // after its start).
+    if (now - start_ < showAfter_ ||
+        (drawn_ && !newStage && now - lastDraw_ < std::chrono::milliseconds(100)))
         return;
     lastDraw_ = now;
     drawn_ = true;

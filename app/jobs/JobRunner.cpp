@@ -42,13 +42,18 @@ quint64 JobRunner::startFit(std::shared_ptr<const koopman::Session> session,
          lookup](const JobContext& job) -> JobSlot::Delivery {
             // The engine's progress (stage, rows of the Gram), at most ten reports a second
             // so the GUI thread is not flooded.
+            // A new stage always passes (a solve has no reports after its start).
             auto last = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+            std::string lastStage;
             const koopman::ScopedFitProgress listen(
-                [this, job, &last](const std::string& stage, double done, double total) {
+                [this, job, &last, &lastStage](const std::string& stage, double done,
+                                               double total) {
                     const auto now = std::chrono::steady_clock::now();
-                    if (now - last < std::chrono::milliseconds(100) && done < total)
+                    if (now - last < std::chrono::milliseconds(100) && done < total &&
+                        stage == lastStage)
                         return;
                     last = now;
+                    lastStage = stage;
                     const double fraction = total > 0.0 ? std::clamp(done / total, 0.0, 1.0) : 0.0;
                     const QString text = QString::fromStdString(stage);
                     job.post([this, g = job.generation, fraction, text]() {

@@ -65,14 +65,14 @@ FitSizes fitSizes(const Session& session, const FitRequest& request) {
     return sizes;
 }
 
-GuardVerdict assessFit(const FitSizes& sizes, const FitRequest& request,
-                       const PluginLookup& plugins, const MemoryBudget* budget) {
-    const detail::PreparedFit fit =
-        detail::prepareFit(request.config, sizes.inputs, sizes.outputs, plugins);
+namespace {
+
+/// The memory and time verdict on one route's estimate.
+GuardVerdict judge(const FitRequest& request, const MemoryBudget* budget,
+                   const ModelDimensions& dims, const ResourceEstimate& estimate) {
     GuardVerdict v;
-    v.dims = fit.model->dimensions(fit.config, fit.basis);
-    v.estimate =
-        fit.model->estimate(fit.config, v.dims, sizes.trainingPairs, sizes.evaluatedSamples);
+    v.dims = dims;
+    v.estimate = estimate;
     v.seconds = estimatedSeconds(v.estimate.flops, request.rate.flopsPerSecond);
 
     // Memory: a shared budget when given (parallel sweep cells), else the request's own limit
@@ -108,6 +108,33 @@ GuardVerdict assessFit(const FitSizes& sizes, const FitRequest& request,
         v.reason = timeRefusal(v, request.rate, request.maxSeconds);
     }
     return v;
+}
+
+} // namespace
+
+GuardVerdict assessFit(const FitSizes& sizes, const FitRequest& request,
+                       const PluginLookup& plugins, const MemoryBudget* budget) {
+    const detail::PreparedFit fit =
+        detail::prepareFit(request.config, sizes.inputs, sizes.outputs, plugins);
+    const ModelDimensions dims = fit.model->dimensions(fit.config, fit.basis);
+    GuardVerdict v = judge(request, budget, dims,
+                           fit.model->estimate(fit.config, dims, sizes.trainingPairs,
+                                               sizes.evaluatedSamples));
+    if (!v.refused())
+        return v;
+    // The kernel route (docs/kernel-route.md) only where the feature route is refused, so
+    // that every fit the features can do keeps its numbers.
+    const auto kernel = fit.model->kernelRouteEstimate(fit.config, fit.basis,
+                                                       sizes.trainingPairs, sizes.evaluatedSamples);
+    if (!kernel)
+        return v;
+    GuardVerdict k = judge(request, budget, dims, *kernel);
+    if (k.refused()) {
+        v.reason += "; the kernel route is refused too: " + k.reason;
+        return v;
+    }
+    k.route = FitRoute::Kernel;
+    return k;
 }
 
 GuardVerdict assessFit(const Session& session, const FitRequest& request,

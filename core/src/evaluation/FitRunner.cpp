@@ -88,9 +88,15 @@ void prefixWarnings(std::vector<std::string>& into, const std::string& prefix,
         into.push_back(prefix + w);
 }
 
+std::unique_ptr<Model> createModel(const ModelFactory& factory, const ModelConfig& config,
+                                   const BasisFactory* basis, FitRoute route) {
+    return route == FitRoute::Kernel ? factory.createKernelRoute(config, basis)
+                                     : factory.create(config, basis);
+}
+
 /// Fits a fresh model on `fitParts` and scores its free run on `holdout` (Algorithm 1), with
 /// the scaling of the fitted pieces alone: they are the training data of that fit.
-PartSetScore validate(const Session& session, const ModelConfig& config,
+PartSetScore validate(const Session& session, const ModelConfig& config, FitRoute route,
                       const ModelFactory& modelFactory, const BasisFactory* basisFactory,
                       const ValidationSplit& split, CancelFlag cancel) {
     PartSetScore score;
@@ -101,7 +107,7 @@ PartSetScore validate(const Session& session, const ModelConfig& config,
     }
     try {
         const Scaling scaling = Scaling::fromParts(split.fit, session.inputs, session.outputs);
-        std::unique_ptr<Model> model = modelFactory.create(config, basisFactory);
+        std::unique_ptr<Model> model = createModel(modelFactory, config, basisFactory, route);
         {
             const FitProgressStage stage("validation fit");
             model->fit(scaled(scaling, split.fit), cancel);
@@ -159,6 +165,7 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
     out.dims = verdict.dims;
     out.estimate = verdict.estimate;
     out.rate = request.rate;
+    out.route = verdict.route;
     if (verdict.refused()) {
         out.status = FitStatus::Refused;
         out.reason = verdict.reason;
@@ -178,7 +185,8 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
     }
 
     try {
-        std::shared_ptr<Model> model = modelFactory.create(out.config, basisFactory);
+        std::shared_ptr<Model> model =
+            createModel(modelFactory, out.config, basisFactory, out.route);
         const auto start = std::chrono::steady_clock::now();
         {
             const FitProgressStage stage("fit");
@@ -215,7 +223,7 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
     }
 
     if (request.validationFraction > 0.0)
-        out.validation = validate(session, out.config, modelFactory, basisFactory,
+        out.validation = validate(session, out.config, out.route, modelFactory, basisFactory,
                                   splitForValidation(trainParts, request.validationFraction,
                                                      out.config.delays),
                                   cancel);
@@ -225,6 +233,10 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
     if (out.train.status == FitStatus::Diverged || out.test.status == FitStatus::Diverged)
         out.status = FitStatus::Diverged;
     return out;
+}
+
+const char* toString(FitRoute route) {
+    return route == FitRoute::Kernel ? "kernel" : "features";
 }
 
 namespace {
@@ -249,6 +261,8 @@ nlohmann::json FitOutcome::toJson() const {
                                                 : dimensionJson(dims.regressorDim);
     if (dims.order)
         j["order"] = *dims.order;
+    if (lifted)
+        j["route"] = toString(route);
     j["train"] = koopman::toJson(train);
     if (trainAhead)
         j["train"]["h_step"] = koopman::toJson(*trainAhead);

@@ -3,6 +3,7 @@
 #include "koopman/Error.h"
 #include "koopman/lifting/BasisParameters.h"
 #include "koopman/lifting/Dimensions.h"
+#include "koopman/lifting/FourierKernel.h"
 #include "koopman/lifting/ProductTerms.h"
 #include "koopman/lifting/TrigTables.h"
 
@@ -36,6 +37,11 @@ std::unique_ptr<FourierBasis> FourierBasis::create(int p, const nlohmann::json& 
     const int degree = basis_params::degree(params, kId, kMaxDegree);
     basis_params::refuseIfTooLarge(dims::fourier(p, degree), p, degree, kId);
     return std::unique_ptr<FourierBasis>(new FourierBasis(p, degree));
+}
+
+std::unique_ptr<LiftedKernel> FourierBasis::kernel(int p, const nlohmann::json& params) {
+    basis_params::checkVariables(p, kId);
+    return std::make_unique<FourierKernel>(p, basis_params::degree(params, kId, kMaxDegree));
 }
 
 FourierBasis::FourierBasis(int p, int degree)

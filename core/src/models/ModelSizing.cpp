@@ -139,4 +139,46 @@ ResourceEstimate koopmanEstimate(KoopmanKind kind, const ModelConfig& config,
     return e;
 }
 
+ResourceEstimate koopmanKernelEstimate(KoopmanKind kind, const ModelConfig& config,
+                                       double kernelFlopsPerEntry, std::uint64_t preparedColumns,
+                                       std::uint64_t trainingPairs,
+                                       std::uint64_t evaluatedSamples) {
+    const double k = asDouble(trainingPairs);
+    const double n = config.outputs;
+    const double m = config.inputs;
+    const double columns = asDouble(preparedColumns);
+    const double eval = asDouble(evaluatedSamples);
+    const double bytesPerDouble = 8.0;
+    // The regression kernel adds uᵀu' (KLM) or multiplies by 1 + uᵀu' (KBM).
+    const double entry = kernelFlopsPerEntry + (kind == KoopmanKind::Nonlinear ? 0.0 : 2.0 * m + 1.0);
+
+    // K x K and the eigensolver's copy and eigenvectors, as in the feature route's kernel form.
+    const double gram = k * k;
+    const double eigenWork = 2.0 * gram;
+    // The training points [ζ u], their prepared rows, targets and weights; one tile of kernel.
+    const double pointsAndWeights =
+        k * (asDouble(static_cast<std::uint64_t>(config.outputs * (config.delays + 1) +
+                                                 config.inputs * (config.delays + 1))) +
+             columns + 2.0 * n);
+    const double block = asDouble(kFitBlockRows) * asDouble(kFitBlockRows);
+    const double bytes = bytesPerDouble * (gram + eigenWork + pointsAndWeights + block);
+
+    // The lower triangle of the kernel, the eigensolver (~9 K³, as the feature route counts
+    // it), and a rollout that evaluates K entries and a K x n product per predicted sample.
+    const double gramFlops = 0.5 * k * k * entry;
+    const double eigenFlops = 9.0 * k * k * k + 2.0 * k * k * n;
+    const double rolloutFlops = eval * k * (entry + 2.0 * n);
+
+    ResourceEstimate e;
+    e.bytes = bytes;
+    e.flops = gramFlops + eigenFlops + rolloutFlops;
+    e.breakdown = "kernel route (closed-form R R^T) " +
+                  std::to_string(static_cast<long long>(std::min(k, 9e18))) + "^2: " +
+                  mebibytes(bytesPerDouble * gram) + "; eigensolver workspace " +
+                  mebibytes(bytesPerDouble * eigenWork) + "; training points and weights " +
+                  mebibytes(bytesPerDouble * pointsAndWeights) + "; kernel tile " +
+                  mebibytes(bytesPerDouble * block);
+    return e;
+}
+
 } // namespace koopman

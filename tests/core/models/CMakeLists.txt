@@ -8,6 +8,8 @@ kw_add_test(test_lifted_models SOURCES LiftedModelTest.cpp LIBS ${kw_models_libs
             LABELS core models)
 kw_add_test(test_nonlinear_model SOURCES NonlinearModelTest.cpp LIBS ${kw_models_libs}
             LABELS core models)
+kw_add_test(test_kernel_route SOURCES KernelRouteTest.cpp LIBS ${kw_models_libs}
+            LABELS core models)
 kw_add_test(test_model_sizing SOURCES ModelSizingTest.cpp LIBS ${kw_models_libs}
             LABELS core models)
 kw_add_test(test_model_plugins SOURCES ModelPluginsTest.cpp LIBS ${kw_models_libs} koopman_registry

@@ -38,12 +38,14 @@ struct GuardVerdict {
     ResourceEstimate estimate;
     double seconds = 0.0;        ///< estimate.flops at the request's rate
     double availableBytes = 0.0; ///< the memory the fit is measured against
+    FitRoute route = FitRoute::Features; ///< Kernel where only the kernel route is allowed
     std::string reason;          ///< the one-line refusal; empty for Fit
 
     [[nodiscard]] bool refused() const { return decision != GuardDecision::Fit; }
 };
 
-/// The guard of runFit for `request` on data of `sizes` (request.config.inputs/outputs are
+/// The guard of runFit for `request` on data of `sizes`: the feature route, or where that is
+/// refused and the model and basis have one, the kernel route (docs/kernel-route.md) (request.config.inputs/outputs are
 /// taken from `sizes`). `budget` is the shared budget runFit would be given (null: the
 /// request's memory limit, else kDefaultMemoryFraction of what the machine has). Throws
 /// InputError for an unknown plugin id or a parameter a plugin rejects.

@@ -34,6 +34,14 @@ struct PluginLookup {
     std::function<const PluginMetadata*(const std::string& kind, const std::string& id)> metadata;
 };
 
+/// @brief How a fit computes its least squares: through the lifted features (METHOD.md §6's
+/// N x N or K x K form built from R), or through the basis's closed-form kernel where the
+/// feature route is refused (docs/kernel-route.md).
+enum class FitRoute { Features, Kernel };
+
+/// "features", "kernel".
+[[nodiscard]] const char* toString(FitRoute route);
+
 /// @brief One fit, as `koopman-cli fit` asks for it.
 struct FitRequest {
     ModelConfig config;          ///< inputs/outputs are filled from the session
@@ -53,6 +61,7 @@ struct FitRequest {
 struct FitOutcome {
     ModelConfig config;
     ModelDimensions dims;
+    FitRoute route = FitRoute::Features; ///< the guard's choice (FitGuard.h)
     FitStatus status = FitStatus::Ok;   ///< Refused / Failed with `reason`; else the test status
     std::string reason;
     PartSetScore train;

@@ -4,6 +4,7 @@
 /// basis itself. Plain C++ (no Qt): runFit, the sweep and saved models see only this; the Qt
 /// plugin interface (koopman/plugin/BasisPlugin.h) is one way to hand one out.
 #include "koopman/lifting/Basis.h"
+#include "koopman/lifting/LiftedKernel.h"
 
 #include <nlohmann/json.hpp>
 
@@ -29,6 +30,13 @@ public:
                                                         const nlohmann::json& params) const = 0;
     /// Rebuilds a basis from Basis::toJson() exactly (a saved model).
     [[nodiscard]] virtual std::unique_ptr<Basis> load(const nlohmann::json& saved) const = 0;
+    /// The closed-form inner product ψ(a)·ψ(b) of the basis create(p, params) would build,
+    /// or null when the family has none (the kernel route of a fit, docs/kernel-route.md).
+    /// Cheap: nothing of the basis is built. Throws InputError naming a bad parameter.
+    [[nodiscard]] virtual std::unique_ptr<LiftedKernel>
+    createKernel(int /*p*/, const nlohmann::json& /*params*/) const {
+        return nullptr;
+    }
 };
 
 } // namespace koopman

@@ -10,7 +10,16 @@
 
 namespace koopman {
 
-/// `Family` provides static dimension(p, params), create(p, params) and load(saved);
+namespace detail {
+/// True when `Family` has a static kernel(p, params) (a closed-form ψ(a)·ψ(b)).
+template <class Family, class = void> struct HasKernel : std::false_type {};
+template <class Family>
+struct HasKernel<Family, std::void_t<decltype(Family::kernel(0, nlohmann::json()))>>
+    : std::true_type {};
+} // namespace detail
+
+/// `Family` provides static dimension(p, params), create(p, params) and load(saved), and
+/// optionally kernel(p, params) (BasisFactory::createKernel);
 /// `LinearTerms` is true for the families whose degree-one terms ψ leaves out. `Interface`
 /// is the abstract class implemented: BasisFactory, or an interface derived from it (the Qt
 /// plugin interface), so that one class answers for both without a second copy.
@@ -30,6 +39,13 @@ public:
     }
     [[nodiscard]] std::unique_ptr<Basis> load(const nlohmann::json& saved) const override {
         return Family::load(saved);
+    }
+    [[nodiscard]] std::unique_ptr<LiftedKernel>
+    createKernel(int p, const nlohmann::json& params) const override {
+        if constexpr (detail::HasKernel<Family>::value)
+            return Family::kernel(p, params);
+        else
+            return BasisFactory::createKernel(p, params);
     }
 };
 

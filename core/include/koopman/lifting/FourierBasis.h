@@ -8,6 +8,7 @@
 /// (v_1 the fastest digit), n = 1 … (2ρ+1)^p − 1, is column n − 1 of h. The first 2ρ
 /// functions are therefore sin(2πv_1), cos(2πv_1), sin(4πv_1), … of v_1 alone.
 #include "koopman/lifting/Basis.h"
+#include "koopman/lifting/LiftedKernel.h"
 
 #include <memory>
 
@@ -23,6 +24,8 @@ public:
     [[nodiscard]] static std::unique_ptr<FourierBasis> create(int p, const nlohmann::json& params);
     /// Rebuilds from toJson(), checking the saved multiplier vectors against the order above.
     [[nodiscard]] static std::unique_ptr<FourierBasis> load(const nlohmann::json& saved);
+    /// The closed-form ψ(a)·ψ(b) of this basis (FourierKernel.h), params {"degree"}.
+    [[nodiscard]] static std::unique_ptr<LiftedKernel> kernel(int p, const nlohmann::json& params);
 
     [[nodiscard]] std::string id() const override { return kId; }
     [[nodiscard]] int variables() const override { return p_; }

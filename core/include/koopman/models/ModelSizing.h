@@ -30,6 +30,16 @@ enum class KoopmanKind { Linear, Bilinear, Nonlinear };
                                                std::uint64_t trainingPairs,
                                                std::uint64_t evaluatedSamples);
 
+/// The same for the kernel route (docs/kernel-route.md): the K x K form computed from the
+/// closed-form kernel at `kernelFlopsPerEntry` flops an entry (LiftedKernel::flopsPerEntry),
+/// its eigen-decomposition, and a rollout that evaluates K kernel entries a predicted sample;
+/// nothing of size N is ever held.
+[[nodiscard]] ResourceEstimate koopmanKernelEstimate(KoopmanKind kind, const ModelConfig& config,
+                                                     double kernelFlopsPerEntry,
+                                                     std::uint64_t preparedColumns,
+                                                     std::uint64_t trainingPairs,
+                                                     std::uint64_t evaluatedSamples);
+
 /// Rows of R built at a time by the fits (the lift block of the estimate).
 inline constexpr std::uint64_t kFitBlockRows = 512;
 

@@ -105,6 +105,8 @@ koopman::FitOutcome outcomeFrom(const json& j, const std::string& where) {
         o.fitSeconds = j.value("fit_seconds", 0.0);
         o.status = statusFrom(member(j, "status", in), in + "status");
         o.reason = j.value("reason", std::string());
+        if (j.value("route", std::string()) == "kernel")
+            o.route = koopman::FitRoute::Kernel;
         if (j.contains("estimate") && j["estimate"].is_object()) {
             o.estimate.bytes = j["estimate"].value("bytes", 0.0);
             o.estimate.flops = j["estimate"].value("flops", 0.0);

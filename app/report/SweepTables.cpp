@@ -37,6 +37,25 @@ const koopman::PartSetScore& scoreOf(const SweepCell& c, bool prediction) {
     return prediction ? c.outcome.test : c.outcome.train;
 }
 
+/// "†" after the number of a cell fitted by the kernel route; nothing otherwise, so a sweep
+/// without such cells has the tables it always had.
+std::string routeMark(const SweepCell& c) {
+    return c.outcome.route == koopman::FitRoute::Kernel ? " †" : "";
+}
+
+/// The caption's sentence naming every cell the kernel route computed; empty when none.
+std::string kernelRouteNote(const SweepResult& r, int delays) {
+    std::string cells;
+    for (const auto& c : r.cells)
+        if (c.delays == delays && c.outcome.route == koopman::FitRoute::Kernel)
+            cells += (cells.empty() ? "" : ", ") + c.label();
+    if (cells.empty())
+        return {};
+    return " † computed by the kernel route (the basis's closed-form kernel, the same "
+           "minimum-norm solution without forming the features; docs/kernel-route.md): " +
+           cells + ".";
+}
+
 } // namespace
 
 std::string modelDisplayName(const std::string& id) {
@@ -107,7 +126,8 @@ Table nrmseTable(const SweepResult& r, int delays, bool prediction) {
     t.caption = std::string(prediction ? "Prediction NRMSE (free run on the test parts)"
                                        : "Modeling NRMSE (free run on the training parts)") +
                 " and improvement over the SSM, (NRMSE_SSM − NRMSE)/NRMSE_SSM; " +
-                selectionNote(r) + ". Several outputs combine as sqrt(Σ NRMSE_j²).";
+                selectionNote(r) + ". Several outputs combine as sqrt(Σ NRMSE_j²)." +
+                kernelRouteNote(r, delays);
     t.header = {"basis"};
     const auto models = koopmanModels(r);
     for (const auto& m : models) {
@@ -123,7 +143,7 @@ Table nrmseTable(const SweepResult& r, int delays, bool prediction) {
                 continue;
             }
             const auto imp = r.improvementOf(*c);
-            row.push_back(nrmseText(scoreOf(*c, prediction), c->outcome.status));
+            row.push_back(nrmseText(scoreOf(*c, prediction), c->outcome.status) + routeMark(*c));
             row.push_back(improvementText(prediction ? imp.test : imp.train));
         }
         t.rows.push_back(std::move(row));

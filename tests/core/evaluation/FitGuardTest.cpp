@@ -140,6 +140,48 @@ private slots:
         }
     }
 
+    // Where the feature route is refused and the basis has a closed-form kernel, the guard
+    // takes the kernel route (docs/kernel-route.md): the Fourier KNM at ρ = 2, d = 1 (N = 15 631
+    // columns for 998 pairs) under a memory limit its feature blocks exceed. It computes the
+    // feature route's solution: one-step and free-run NRMSE equal to 1e-8 (a ridge of 0.1 keeps the
+    // free run out of the chaos of an interpolating fit). Below the kernel route's own need
+    // the refusal names both routes.
+    void kernelRouteWhereTheFeaturesAreRefused() {
+        FitRequest r = request("fourier", "nonlinear", 2);
+        r.config.ridge = 0.1;
+        r.horizon = 1;
+        const koopman::FitOutcome features = koopman::runFit(session_, r, plugins_->lookup());
+        QCOMPARE(features.route, koopman::FitRoute::Features);
+        QCOMPARE(features.toJson()["route"].get<std::string>(), std::string("features"));
+        QVERIFY(features.model != nullptr);
+
+        r.maxMemoryBytes = 64.0 * 1024 * 1024;
+        const koopman::GuardVerdict verdict = koopman::assessFit(session_, r, plugins_->lookup());
+        QCOMPARE(verdict.decision, GuardDecision::Fit);
+        QCOMPARE(verdict.route, koopman::FitRoute::Kernel);
+        const koopman::FitOutcome kernel = koopman::runFit(session_, r, plugins_->lookup());
+        QCOMPARE(kernel.route, koopman::FitRoute::Kernel);
+        QCOMPARE(kernel.status, features.status);
+        QCOMPARE(kernel.toJson()["route"].get<std::string>(), std::string("kernel"));
+        QCOMPARE(kernel.dims.liftedDim, features.dims.liftedDim);
+        QVERIFY(kernel.estimate.breakdown.find("kernel route") != std::string::npos);
+        for (const auto& [a, b] : {std::pair{kernel.trainAhead->nrmse, features.trainAhead->nrmse},
+                                   std::pair{kernel.testAhead->nrmse, features.testAhead->nrmse},
+                                   std::pair{kernel.train.nrmse, features.train.nrmse},
+                                   std::pair{kernel.test.nrmse, features.test.nrmse}}) {
+            QVERIFY(a && b);
+            QVERIFY2(kwtest::nearRelative(*a, *b, 1e-8),
+                     qPrintable(QString("%1 vs %2").arg(*a, 0, 'g', 17).arg(*b, 0, 'g', 17)));
+        }
+
+        r.maxMemoryBytes = 4.0 * 1024 * 1024;
+        const koopman::FitOutcome refused = koopman::runFit(session_, r, plugins_->lookup());
+        QCOMPARE(refused.status, FitStatus::Refused);
+        QCOMPARE(refused.route, koopman::FitRoute::Features);
+        QVERIFY2(refused.reason.find("the kernel route is refused too") != std::string::npos,
+                 refused.reason.c_str());
+    }
+
     void aBadParameterIsTheSameErrorForBoth() {
         FitRequest r = request("monomial", "linear", 20); // the metadata allows 1…12
         QString guard, fit;

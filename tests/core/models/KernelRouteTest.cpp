@@ -64,7 +64,7 @@ private slots:
     void fourierKernelIsTheFeatureInnerProduct_data() {
         QTest::addColumn<int>("p");
         QTest::addColumn<int>("degree");
-        for (int p : {1, 2, 4})
+        for (int p : {1, 2, 4, 6})
             for (int degree : {1, 2, 3})
                 QTest::addRow("p=%d rho=%d", p, degree) << p << degree;
     }

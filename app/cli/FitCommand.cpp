@@ -103,6 +103,8 @@ void printHuman(const koopman::FitOutcome& o) {
                 dim("lifted_dim").c_str(), dim("regressor_dim").c_str());
     if (o.dims.order)
         std::printf(", order %d", *o.dims.order);
+    if (o.route == koopman::FitRoute::Kernel)
+        std::printf("; kernel route (docs/kernel-route.md)");
     std::printf("; fit %.3f s; status %s\n\n", o.fitSeconds, koopman::toString(o.status));
     printScoreTable({{"train", &o.train}, {"test", &o.test}});
     if (o.trainAhead && o.testAhead) {

@@ -179,6 +179,8 @@ void printTable(const koopman::SweepResult& result) {
             return v ? std::to_string(*v) : std::string("-");
         };
         std::string status = koopman::toString(o.status);
+        if (o.route == koopman::FitRoute::Kernel)
+            status += " (kernel route)";
         if (!o.reason.empty())
             status += ": " + o.reason;
         std::printf("%-16s %-10s %6s %3d %8s %8s %10s %10s %10s %4s %s\n",

@@ -86,10 +86,15 @@ private slots:
         QCOMPARE(setup->labelText(QStringLiteral("basisDim")), QStringLiteral("624"));
         setup->setModel(QStringLiteral("nonlinear"));
         QCOMPARE(setup->labelText(QStringLiteral("basisDim")), QStringLiteral("15,624"));
-        setup->setDegree(6); // 13^6 − 1 functions: the guard flags it before any fit
+        setup->setDegree(6); // 13^6 − 1 functions: too wide for its features, but the kernel
+                             // route takes it (docs/kernel-route.md)
         QCOMPARE(setup->labelText(QStringLiteral("basisDim")), QStringLiteral("4,826,808"));
+        QVERIFY(!setup->wouldBeRefused());
+        setup->setModel(QStringLiteral("linear"));
+        setup->setDegree(8); // 17^4 − 1 functions; the lifted rollout needs A (N x N): refused
         QVERIFY(setup->wouldBeRefused());
         QVERIFY(setup->labelText(QStringLiteral("guard")).contains(QStringLiteral("refused")));
+        setup->setModel(QStringLiteral("nonlinear"));
         setup->setBasis(QStringLiteral("monomial"));
         setup->setDegree(2);
         QVERIFY(!setup->wouldBeRefused());
@@ -155,9 +160,9 @@ private slots:
 
     void refusedFitBecomesAMessage() {
         kw::ModelSetupPanel* setup = window_->modelSetupPanel();
-        setup->setModel(QStringLiteral("nonlinear"));
+        setup->setModel(QStringLiteral("linear")); // the lifted rollout: no kernel route
         setup->setBasis(QStringLiteral("fourier"));
-        setup->setDegree(6);
+        setup->setDegree(8);
         QVERIFY(setup->wouldBeRefused());
         const int before = window_->resultsPanel()->rowCount();
         window_->runFit();
@@ -170,6 +175,7 @@ private slots:
         // Selecting the refused row clears the traces instead of drawing stale ones.
         window_->resultsPanel()->selectRow(before);
         QVERIFY(!window_->plotsPanel()->currentTraces());
+        setup->setModel(QStringLiteral("nonlinear"));
         setup->setBasis(QStringLiteral("monomial"));
         setup->setDegree(2);
     }

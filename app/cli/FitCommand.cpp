@@ -111,6 +111,11 @@ void printHuman(const koopman::FitOutcome& o) {
         std::printf("\n%d-step-ahead:\n", o.trainAhead->horizon);
         printScoreTable({{"train", &*o.trainAhead}, {"test", &*o.testAhead}});
     }
+    if (o.health && !o.health->warnings.empty()) { // docs/health.md
+        std::printf("\nhealth:\n");
+        for (const std::string& w : o.health->warnings)
+            std::printf("  %s\n", w.c_str());
+    }
 }
 
 } // namespace

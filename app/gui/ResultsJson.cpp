@@ -119,6 +119,8 @@ koopman::FitOutcome outcomeFrom(const json& j, const std::string& where) {
         o.warnings = j.value("warnings", std::vector<std::string>());
         if (j.contains("ssm") && j["ssm"].is_object())
             o.modelSummary = {{"ssm", j["ssm"]}}; // written back as it was read
+        if (j.contains("health") && j["health"].is_object())
+            o.health = koopman::FitHealth::fromJson(j["health"]);
     } catch (const nlohmann::json::exception& e) {
         bad(where.empty() ? std::string("fit") : where, e.what());
     }

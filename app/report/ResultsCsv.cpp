@@ -45,6 +45,24 @@ void scoreFields(std::vector<std::string>& row, const PartSetScore* score, std::
     row.push_back(none ? std::string() : std::to_string(score->samples));
 }
 
+/// rank, columns, condition number, spectral radius, modes outside, warnings ("; "-joined);
+/// empty fields where the fit has no such number (SSM regression, refused and failed cells).
+void healthFields(std::vector<std::string>& row, const std::optional<koopman::FitHealth>& h) {
+    const auto* reg = h && h->regression ? &*h->regression : nullptr;
+    const auto* stab = h && h->stability ? &*h->stability : nullptr;
+    row.push_back(reg ? std::to_string(reg->rank) : std::string());
+    row.push_back(reg ? std::to_string(reg->columns) : std::string());
+    row.push_back(reg ? num(reg->conditionNumber) : std::string());
+    row.push_back(stab ? num(stab->spectralRadius) : std::string());
+    row.push_back(stab && stab->spectralRadius ? std::to_string(stab->modesOutside)
+                                               : std::string());
+    std::string words;
+    if (h)
+        for (const std::string& w : h->warnings)
+            words += (words.empty() ? "" : "; ") + w;
+    row.push_back(words);
+}
+
 } // namespace
 
 std::vector<std::string> resultsCsvColumns(const koopman::SweepResult& result,
@@ -67,6 +85,10 @@ std::vector<std::string> resultsCsvColumns(const koopman::SweepResult& result,
         c.push_back("test_h" + h + "_nrmse");
     }
     c.push_back("fit_seconds");
+    // The fit's numerical health (docs/health.md), last so that earlier columns keep their place.
+    for (const char* h : {"health_rank", "health_columns", "health_condition_number",
+                          "health_spectral_radius", "health_modes_outside", "health_warnings"})
+        c.push_back(h);
     return c;
 }
 
@@ -96,6 +118,7 @@ std::string resultsCsv(const koopman::SweepResult& result, const koopman::Sessio
             row.push_back(o.testAhead ? num(o.testAhead->nrmse) : std::string());
         }
         row.push_back(num(o.fitSeconds));
+        healthFields(row, o.health);
         for (std::size_t i = 0; i < row.size(); ++i)
             s << (i ? "," : "") << quoted(row[i]);
         s << '\n';

@@ -1,5 +1,7 @@
 #include "report/SweepTables.h"
 
+#include "report/HealthTable.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <set>
@@ -208,6 +210,8 @@ std::vector<Table> sweepTables(const SweepResult& r) {
         if (auto t = degreeTable(r, d))
             out.push_back(std::move(*t));
     }
+    if (auto t = healthTable(r))
+        out.push_back(std::move(*t));
     return out;
 }
 

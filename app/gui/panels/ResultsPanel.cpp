@@ -6,6 +6,8 @@
 #include <QHeaderView>
 #include <QSortFilterProxyModel>
 #include <QStandardItemModel>
+#include <QStringList>
+#include <QStyle>
 #include <QTableView>
 #include <QVBoxLayout>
 
@@ -77,6 +79,21 @@ ResultsPanel::ResultsPanel(QWidget* parent)
             &ResultsPanel::selectionChanged);
 }
 
+void ResultsPanel::showHealth(QStandardItem* status, const koopman::FitOutcome& o) const {
+    // A fit that is `ok` but meaningless (docs/health.md) says so where its status is, not
+    // only in a log: a warning icon, and the warnings in words as the tooltip.
+    if (!o.health || o.health->warnings.empty())
+        return;
+    QStringList words;
+    for (const std::string& w : o.health->warnings)
+        words << QString::fromStdString(w);
+    status->setIcon(style()->standardIcon(QStyle::SP_MessageBoxWarning));
+    const QString reason = status->toolTip();
+    status->setToolTip((reason.isEmpty() ? QString() : reason + QStringLiteral("\n")) +
+                       words.join(QStringLiteral("\n")));
+    status->setData(words.size(), HealthWarningsRole);
+}
+
 int ResultsPanel::rowCount() const { return model_->rowCount(); }
 
 void ResultsPanel::appendRow(const ResultEntry& e) {
@@ -93,6 +110,7 @@ void ResultsPanel::appendRow(const ResultEntry& e) {
         << textItem(e.cell && e.cell->best ? QStringLiteral("★") : QString())
         << numberItem(o.fitSeconds, 3);
     row[Status]->setToolTip(QString::fromStdString(o.reason));
+    showHealth(row[Status], o);
     model_->appendRow(row);
     entries_.push_back(e);
     showImprovement(model_->rowCount() - 1);

@@ -9,6 +9,7 @@
 #include <vector>
 
 class QSortFilterProxyModel;
+class QStandardItem;
 class QStandardItemModel;
 class QTableView;
 
@@ -31,6 +32,9 @@ class ResultsPanel : public QWidget {
 public:
     enum Column { Basis, Model, Degree, Delays, BasisDim, LiftedDim, Modeling, Prediction,
                   Improvement, Status, Best, Seconds, ColumnCount };
+    /// On the Status item of a fit with health warnings (docs/health.md): how many; the item
+    /// then carries a warning icon and the warnings in its tooltip.
+    static constexpr int HealthWarningsRole = Qt::UserRole + 1;
     explicit ResultsPanel(QWidget* parent = nullptr);
 
     void addFit(std::shared_ptr<const koopman::FitOutcome> outcome);
@@ -65,6 +69,7 @@ signals:
 private:
     void appendRow(const ResultEntry& e);
     void showImprovement(int modelRow);
+    void showHealth(QStandardItem* status, const koopman::FitOutcome& o) const;
     void refreshSingleFitImprovements();
     [[nodiscard]] const koopman::FitOutcome* referenceSsm(int delays) const;
 

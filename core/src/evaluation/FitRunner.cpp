@@ -212,6 +212,7 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
         // order, stored as data so that results read back without a model keep it.
         if (const auto* ssm = dynamic_cast<const StateSpaceModel*>(model.get()))
             out.modelSummary = ssm->fitSummary();
+        out.health = assessFitHealth(*model, session, scaledTest, out.train, out.test);
         out.model = std::move(model);
     } catch (...) {
         out.status = statusOf(std::current_exception(), out.reason, cancel);
@@ -219,6 +220,7 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
         out.test = notScored(out.status);
         out.trainAhead.reset();
         out.testAhead.reset();
+        out.health.reset();
         return out;
     }
 
@@ -285,6 +287,7 @@ nlohmann::json FitOutcome::toJson() const {
         j["warnings"] = warnings;
     if (modelSummary.is_object())
         j.update(modelSummary);
+    j["health"] = health ? health->toJson() : nlohmann::json(nullptr);
     return j;
 }
 

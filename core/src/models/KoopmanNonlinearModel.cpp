@@ -53,7 +53,11 @@ void KoopmanNonlinearModel::fit(const std::vector<Part>& scaledTrain, CancelFlag
     options.ridge = config_.ridge;
     options.cancel = cancel;
     options.blockRows = static_cast<Index>(kFitBlockRows);
+    RegressionDiagnostics diagnostics;
+    options.diagnostics = &diagnostics;
+    options.interceptColumn = lifted_.dimension() - 1; // ψ's constant (METHOD.md §5)
     w_ = fitLeastSquares(problem, options);
+    diagnostics_ = diagnostics;
     fitted_ = true;
 }
 

@@ -68,7 +68,11 @@ void LiftedKoopmanModel::fit(const std::vector<Part>& scaledTrain, CancelFlag ca
     options.ridge = config_.ridge;
     options.cancel = cancel;
     options.blockRows = static_cast<Index>(kFitBlockRows);
+    RegressionDiagnostics diagnostics;
+    options.diagnostics = &diagnostics;
+    options.interceptColumn = lifted_.dimension() - 1; // ψ's constant (METHOD.md §5)
     assemble(fitLeastSquares(problem, options));
+    diagnostics_ = diagnostics;
 }
 
 // `fittedRows` (targetDim x regressorDim) holds the rows of [A H_1 … H_m B] for the target

@@ -33,9 +33,37 @@ Matrix solveRidge(const Matrix& gram, const Matrix& cross, double ridge) {
     return ldlt.solve(cross);
 }
 
-Matrix solveMinNorm(const Matrix& gram, const Matrix& cross) {
+/// The rank and the kept eigenvalues' spread of the ascending eigenvalues `lambda` of a Gram,
+/// at the solver's cutoff.
+void recordSpectrum(const Vector& lambda, RegressionDiagnostics& diagnostics) {
+    diagnostics.columns = diagnostics.columns > 0 ? diagnostics.columns : lambda.size();
+    diagnostics.rank = 0;
+    diagnostics.largestEigenvalue = lambda.size() > 0 ? lambda(lambda.size() - 1) : 0.0;
+    diagnostics.smallestKeptEigenvalue = 0.0;
+    if (!(diagnostics.largestEigenvalue > 0.0))
+        return;
+    const double cutoff = kGramEigenvalueCutoff * diagnostics.largestEigenvalue;
+    for (Index i = 0; i < lambda.size(); ++i)
+        if (lambda(i) >= cutoff) {
+            if (diagnostics.rank == 0)
+                diagnostics.smallestKeptEigenvalue = lambda(i);
+            ++diagnostics.rank;
+        }
+}
+
+/// A ridge solve never decomposes the Gram; its eigenvalues alone (no vectors) for the record.
+void recordRidgeSpectrum(const Matrix& gram, RegressionDiagnostics& diagnostics) {
+    Eigen::SelfAdjointEigenSolver<Matrix> eigen(gram.rows());
+    eigen.compute(gram, Eigen::EigenvaluesOnly);
+    if (eigen.info() == Eigen::Success)
+        recordSpectrum(eigen.eigenvalues(), diagnostics);
+}
+
+Matrix solveMinNorm(const Matrix& gram, const Matrix& cross, RegressionDiagnostics* diagnostics) {
     // Λ⁺: eigenvalues below kGramEigenvalueCutoff · λ_max count as zero (METHOD.md §6).
-    const auto pseudoInverse = [](const Vector& lambda) { // ascending
+    const auto pseudoInverse = [diagnostics](const Vector& lambda) { // ascending
+        if (diagnostics)
+            recordSpectrum(lambda, *diagnostics);
         const double lambdaMax = lambda.size() > 0 ? lambda(lambda.size() - 1) : 0.0;
         Vector inverse = Vector::Zero(lambda.size());
         if (lambdaMax > 0.0) {
@@ -54,8 +82,15 @@ Matrix solveMinNorm(const Matrix& gram, const Matrix& cross) {
     return x;
 }
 
+/// Whether the solve found something to name: columns it dropped or a spread of eigenvalues
+/// that makes the fit near-singular.
+bool needsDependentScan(const RegressionDiagnostics& d) {
+    return d.rank < d.columns || d.conditionNumber() > kNearSingularCondition;
+}
+
 Matrix fitGramForm(const RegressionProblem& problem, const LeastSquaresOptions& options) {
     GramAccumulator acc(problem.regressorDim(), problem.targetDim(), options.update);
+    ColumnRanges ranges(options.diagnostics ? problem.regressorDim() : 0);
     Matrix r;
     Matrix t;
     for (Index first = 0; first < problem.rows(); first += options.blockRows) {
@@ -65,22 +100,40 @@ Matrix fitGramForm(const RegressionProblem& problem, const LeastSquaresOptions& 
         problem.targetBlock(first, count, t);
         acc.add(r, t);
         reportFitProgress(double(first + count), double(problem.rows()));
+        if (options.diagnostics)
+            ranges.add(r);
     }
     throwIfCancelled(options.cancel);
     const FitProgressStage solving("solving"); // one LAPACK call: no progress inside it
-    return solveGram(acc.gram(), acc.cross(), options.ridge).transpose();
+    RegressionDiagnostics* d = options.diagnostics;
+    if (!d)
+        return solveGram(acc.gram(), acc.cross(), options.ridge).transpose();
+    *d = RegressionDiagnostics{};
+    d->rows = problem.rows();
+    d->columns = problem.regressorDim();
+    const Matrix gram = acc.gram();
+    Matrix w = solveGram(gram, acc.cross(), options.ridge, d).transpose();
+    ranges.report(options.interceptColumn, *d);
+    if (needsDependentScan(*d) && d->columns <= kDependentScanMaxColumns)
+        d->dependentColumns = dependentColumns(gram, kGramEigenvalueCutoff * d->largestEigenvalue,
+                                               kDiagnosticsNamedColumns);
+    return w;
 }
 
 // W = Tᵀ (R Rᵀ + λI)⁺ R: the same minimum-norm (or ridge) solution, through K x K matrices only.
 Matrix fitKernelForm(const RegressionProblem& problem, const LeastSquaresOptions& options) {
     const Index k = problem.rows();
     const Index block = options.blockRows;
+    RegressionDiagnostics* d = options.diagnostics;
+    ColumnRanges ranges(d ? problem.regressorDim() : 0);
     Matrix kernel = Matrix::Zero(k, k); // lower triangle of R Rᵀ
     Matrix ri;
     Matrix rj;
     for (Index i0 = 0; i0 < k; i0 += block) {
         const Index ni = std::min(block, k - i0);
         problem.regressorBlock(i0, ni, ri);
+        if (d)
+            ranges.add(ri);
         for (Index j0 = 0; j0 < i0; j0 += block) {
             throwIfCancelled(options.cancel);
             const Index nj = std::min(block, k - j0);
@@ -104,10 +157,23 @@ Matrix fitKernelForm(const RegressionProblem& problem, const LeastSquaresOptions
         targets.middleRows(i0, ni) = t;
     }
     throwIfCancelled(options.cancel);
+    if (d) {
+        *d = RegressionDiagnostics{};
+        d->rows = k;
+        d->columns = problem.regressorDim();
+        d->kernelForm = true;
+    }
     const Matrix x = [&] {
         const FitProgressStage solving("solving"); // one LAPACK call: no progress inside it
-        return solveGram(kernel, targets, options.ridge);
+        return solveGram(kernel, targets, options.ridge, d);
     }();
+    // R Rᵀ has R's nonzero eigenvalues, so its rank is R's; the dependent columns are named
+    // from the Gram of R's first rank + a few columns, built in the pass that forms W (the
+    // first columns beyond R's rank must hold the first dependent ones).
+    const Index named =
+        d ? std::min<Index>(problem.regressorDim(), d->rank + kDiagnosticsNamedColumns) : 0;
+    const bool scan = d && needsDependentScan(*d) && named <= kDependentScanMaxColumns;
+    Matrix leadingGram = scan ? Matrix::Zero(named, named) : Matrix();
 
     Matrix w = Matrix::Zero(problem.targetDim(), problem.regressorDim());
     for (Index i0 = 0; i0 < k; i0 += block) {
@@ -115,13 +181,23 @@ Matrix fitKernelForm(const RegressionProblem& problem, const LeastSquaresOptions
         const Index ni = std::min(block, k - i0);
         problem.regressorBlock(i0, ni, ri);
         blas::gemm(blas::Op::Transpose, x.middleRows(i0, ni), blas::Op::None, ri, w, 1.0, 1.0);
+        if (scan)
+            blas::syrkLower(blas::Op::Transpose, ri.leftCols(named), leadingGram, 1.0);
+    }
+    if (d) {
+        ranges.report(options.interceptColumn, *d);
+        if (scan)
+            d->dependentColumns =
+                dependentColumns(leadingGram, kGramEigenvalueCutoff * d->largestEigenvalue,
+                                 kDiagnosticsNamedColumns);
     }
     return w;
 }
 
 } // namespace
 
-Matrix solveGram(const Matrix& gram, const Matrix& cross, double ridge) {
+Matrix solveGram(const Matrix& gram, const Matrix& cross, double ridge,
+                 RegressionDiagnostics* diagnostics) {
     if (gram.rows() != gram.cols() || gram.rows() != cross.rows())
         throw NumericalError("solveGram: a " + std::to_string(gram.rows()) + " x " +
                              std::to_string(gram.cols()) + " Gram does not match a " +
@@ -131,7 +207,14 @@ Matrix solveGram(const Matrix& gram, const Matrix& cross, double ridge) {
     if (!gram.allFinite() || !cross.allFinite())
         throw NumericalError("the normal equations hold a non-finite value (the lifted data "
                              "overflow: lower the degree or check the data)");
-    return ridge > 0.0 ? solveRidge(gram, cross, ridge) : solveMinNorm(gram, cross);
+    if (diagnostics)
+        diagnostics->ridge = ridge;
+    if (ridge > 0.0) {
+        if (diagnostics)
+            recordRidgeSpectrum(gram, *diagnostics);
+        return solveRidge(gram, cross, ridge);
+    }
+    return solveMinNorm(gram, cross, diagnostics);
 }
 
 LeastSquaresForm resolvedForm(LeastSquaresForm form, Index regressorDim, Index rows) {

@@ -132,15 +132,17 @@ private slots:
                                 "regressor_dim|order|validation_status|validation_nrmse|"
                                 "validation_nrmse_y|validation_samples|train_status|train_nrmse|"
                                 "train_nrmse_y|train_samples|test_status|test_nrmse|test_nrmse_y|"
-                                "test_samples|improvement_train|improvement_test|fit_seconds"));
+                                "test_samples|improvement_train|improvement_test|fit_seconds|"
+                                "health_rank|health_columns|health_condition_number|"
+                                "health_spectral_radius|health_modes_outside|health_warnings"));
         for (const auto& row : rows)
             QCOMPARE(row.size(), rows[0].size());
         QCOMPARE(join(rows[2]), QStringLiteral("monomial|linear|2|1|true|ok||14|15|17||ok|0.15|0.15|"
-                                               "20|ok|0.1|0.1|90|ok|0.2|0.2|40|0.5|0.5|0.0"));
+                                               "20|ok|0.1|0.1|90|ok|0.2|0.2|40|0.5|0.5|0.0||||||"));
         // A refused cell: its reason (quoted: it has a comma), empty numbers, never "nan".
         QCOMPARE(join(rows[4]), QStringLiteral("monomial|bilinear|2|1|false|refused|needs 9 GiB, "
                                                "has 1 GiB|14|15|17||refused||||refused||||"
-                                               "refused||||||0.0"));
+                                               "refused||||||0.0||||||"));
         // The SSM: no degree, its order, no improvement over itself.
         QCOMPARE(rows[6][1], std::string("ssm"));
         QCOMPARE(rows[6][2], std::string());

@@ -19,6 +19,8 @@ kw_add_test(test_fit_progress SOURCES FitProgressTest.cpp PluginFixture.h
             LIBS koopman_evaluation koopman_registry LABELS core evaluation)
 kw_add_test(test_fit_guard SOURCES FitGuardTest.cpp PluginFixture.h
             LIBS koopman_evaluation koopman_registry LABELS core evaluation)
+kw_add_test(test_fit_health SOURCES FitHealthTest.cpp PluginFixture.h
+            LIBS koopman_evaluation koopman_registry LABELS core evaluation)
 kw_add_test(test_conformance SOURCES ConformanceTest.cpp PluginFixture.h
             LIBS koopman_evaluation koopman_registry LABELS core evaluation conformance)
 
@@ -31,5 +33,6 @@ foreach(plugin kw_basis_monomial kw_basis_hermite kw_basis_gaussian kw_basis_fou
         add_dependencies(test_conformance ${plugin})
         add_dependencies(test_fit_guard ${plugin})
         add_dependencies(test_fit_progress ${plugin})
+        add_dependencies(test_fit_health ${plugin})
     endif()
 endforeach()

@@ -1,5 +1,6 @@
 #pragma once
 #include "koopman/data/Session.h"
+#include "koopman/evaluation/FitHealth.h"
 #include "koopman/evaluation/MachineRate.h"
 #include "koopman/evaluation/Score.h"
 #include "koopman/lifting/BasisFactory.h"
@@ -79,6 +80,9 @@ struct FitOutcome {
     /// `ssm: {singular_values, order, order_rule}`), kept as data so that an outcome read back
     /// from saved results (no model) writes the same JSON. Empty object when there are none.
     nlohmann::json modelSummary = nlohmann::json::object();
+    /// The numerical health of the fit (docs/health.md); null when refused or failed (no
+    /// model was fitted: `reason` says why).
+    std::optional<FitHealth> health;
 
     [[nodiscard]] nlohmann::json toJson() const;
 };

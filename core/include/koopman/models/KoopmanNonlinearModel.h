@@ -7,6 +7,7 @@
 #include "koopman/prep/DelayEmbedding.h"
 
 #include <memory>
+#include <optional>
 
 namespace koopman {
 
@@ -28,6 +29,9 @@ public:
     [[nodiscard]] Trajectory simulate(const Part& scaledPart) const override;
     [[nodiscard]] Trajectory predictAhead(const Part& scaledPart, int horizon) const override;
     [[nodiscard]] nlohmann::json toJson() const override;
+    [[nodiscard]] const RegressionDiagnostics* regressionDiagnostics() const override {
+        return diagnostics_ ? &*diagnostics_ : nullptr;
+    }
 
     [[nodiscard]] bool fitted() const { return fitted_; }
     [[nodiscard]] const Matrix& w() const { return w_; } ///< n x N
@@ -41,6 +45,7 @@ private:
     LiftedState lifted_;
     Matrix w_;
     bool fitted_ = false;
+    std::optional<RegressionDiagnostics> diagnostics_; ///< of the last fit()
 };
 
 } // namespace koopman

@@ -11,6 +11,7 @@
 #include "koopman/prep/DelayEmbedding.h"
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace koopman {
@@ -37,6 +38,9 @@ public:
     [[nodiscard]] Trajectory simulate(const Part& scaledPart) const override;
     [[nodiscard]] Trajectory predictAhead(const Part& scaledPart, int horizon) const override;
     [[nodiscard]] nlohmann::json toJson() const override;
+    [[nodiscard]] const RegressionDiagnostics* regressionDiagnostics() const override {
+        return diagnostics_ ? &*diagnostics_ : nullptr;
+    }
 
     [[nodiscard]] bool fitted() const { return fitted_; }
     [[nodiscard]] const Matrix& a() const { return a_; }             ///< N x N
@@ -61,6 +65,7 @@ private:
     std::vector<Matrix> h_;
     Matrix c_;
     bool fitted_ = false;
+    std::optional<RegressionDiagnostics> diagnostics_; ///< of the last fit()
 };
 
 } // namespace koopman

@@ -6,6 +6,7 @@
 #include "koopman/Types.h"
 #include "koopman/models/GramAccumulator.h"
 #include "koopman/models/Model.h"
+#include "koopman/models/RegressionDiagnostics.h"
 #include "koopman/models/RegressionProblem.h"
 
 namespace koopman {
@@ -17,8 +18,10 @@ inline constexpr double kGramEigenvalueCutoff = 1e-14;
 /// X = G⁺ C with G⁺ the pseudo-inverse of the symmetric positive semi-definite `gram` whose
 /// eigenvalues below kGramEigenvalueCutoff · λ_max count as zero (only the lower triangle is
 /// read). With `ridge` > 0: X = (G + ridge·I)⁻¹ C by Cholesky. Throws NumericalError when the
-/// eigensolver or the factorization fails.
-[[nodiscard]] Matrix solveGram(const Matrix& gram, const Matrix& cross, double ridge);
+/// eigensolver or the factorization fails. With `diagnostics`, records the rank and the kept
+/// eigenvalues (for a ridge solve from an extra eigenvalues-only decomposition).
+[[nodiscard]] Matrix solveGram(const Matrix& gram, const Matrix& cross, double ridge,
+                               RegressionDiagnostics* diagnostics = nullptr);
 
 /// Which normal equations a streamed fit forms.
 enum class LeastSquaresForm {
@@ -33,7 +36,19 @@ struct LeastSquaresOptions {
     LeastSquaresForm form = LeastSquaresForm::Automatic;
     GramUpdate update = GramUpdate::RankUpdate;
     CancelFlag cancel = nullptr;    ///< checked between blocks: throws CancelledError
+    /// When set, filled with what the solve learned about R (rank, eigenvalue spread,
+    /// constant and dependent columns); costs an extra scan only when R is rank-deficient or
+    /// near-singular (docs/health.md).
+    RegressionDiagnostics* diagnostics = nullptr;
+    /// R's own constant column (the lifted state's 1), not reported as a constant column.
+    Index interceptColumn = -1;
 };
+
+/// Above this many columns the in-order scan that names dependent columns is skipped (its
+/// cost grows as columns · rank²); the counts stay exact.
+inline constexpr Index kDependentScanMaxColumns = 3000;
+/// A fit is near-singular when its Gram's condition number exceeds this (docs/health.md).
+inline constexpr double kNearSingularCondition = 1e12;
 
 /// W (targetDim x regressorDim) minimizing Σ_k ‖t_k − W r_k‖² + λ‖W‖²_F, the minimum-norm one
 /// when λ = 0. Both forms give the same W (up to rounding); the K x K form never holds a

@@ -2,6 +2,7 @@
 #include "koopman/Types.h"
 #include "koopman/data/Part.h"
 #include "koopman/models/ModelConfig.h"
+#include "koopman/models/RegressionDiagnostics.h"
 
 #include <nlohmann/json.hpp>
 
@@ -54,6 +55,13 @@ public:
     /// CONTRACT.md's saved model, minus the scaling and channel names that the caller adds:
     /// parameters, the basis (toJson), matrices as {rows, cols, data (row-major)}.
     [[nodiscard]] virtual nlohmann::json toJson() const = 0;
+
+    /// What the last fit()'s least squares learned about its regressor (rank, eigenvalue
+    /// spread, constant and dependent columns); null for a model fitted otherwise (the SSM)
+    /// or read back from a saved model.
+    [[nodiscard]] virtual const RegressionDiagnostics* regressionDiagnostics() const {
+        return nullptr;
+    }
 };
 
 } // namespace koopman

@@ -2,13 +2,13 @@
 // its spectral radius, and the names of regressor columns.
 #include "koopman/evaluation/FitHealth.h"
 
+#include "koopman/models/Blas.h"
 #include "koopman/models/KoopmanNonlinearModel.h"
 #include "koopman/models/LiftedKoopmanModel.h"
 #include "koopman/models/StateSpaceModel.h"
 #include "koopman/prep/DelayEmbedding.h"
 
-#include <Eigen/Eigenvalues>
-
+#include <complex>
 #include <string>
 
 namespace koopman {
@@ -92,14 +92,14 @@ StabilityHealth stabilityOf(const Matrix& a, const std::string& matrix) {
         s.note = "not computed: the matrix holds a non-finite value";
         return s;
     }
-    Eigen::EigenSolver<Matrix> eigen(a, /*computeEigenvectors=*/false);
-    if (eigen.info() != Eigen::Success) {
+    Eigen::VectorXcd eigenvalues;
+    if (!blas::generalEigenvalues(Matrix(a), eigenvalues)) {
         s.note = "not computed: the eigenvalue iteration did not converge";
         return s;
     }
     double radius = 0.0;
-    for (Index i = 0; i < eigen.eigenvalues().size(); ++i) {
-        const double magnitude = std::abs(eigen.eigenvalues()(i));
+    for (Index i = 0; i < eigenvalues.size(); ++i) {
+        const double magnitude = std::abs(eigenvalues(i));
         radius = std::max(radius, magnitude);
         if (magnitude > 1.0 + kUnitCircleTolerance)
             ++s.modesOutside;

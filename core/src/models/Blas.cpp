@@ -172,6 +172,24 @@ bool symmetricEigen(Matrix&& a, SymmetricEigen& out) {
     return info == 0 && found == n;
 }
 
+bool symmetricEigenvalues(Matrix&& a, Vector& values) {
+    pinOpenBlasToOneThread();
+    if (a.rows() != a.cols())
+        throw NumericalError("BLAS eigenvalues: a " + std::to_string(a.rows()) + " x " +
+                             std::to_string(a.cols()) + " matrix is not square");
+    const blasint n = dim(a.rows(), "side");
+    values.resize(n);
+    if (n == 0)
+        return true;
+    lapack_int found = 0;
+    std::vector<lapack_int> support(2 * static_cast<std::size_t>(n));
+    double unused = 0.0;
+    const lapack_int info =
+        LAPACKE_dsyevr(LAPACK_COL_MAJOR, 'N', 'A', 'L', n, a.data(), n, 0.0, 0.0, 0, 0,
+                       LAPACKE_dlamch('S'), &found, values.data(), &unused, 1, support.data());
+    return info == 0 && found == n;
+}
+
 namespace {
 
 /// The few-columns route of symmetricSpectralSolve: A = Q T Qᵀ (DSYTRD), T = Z Λ Zᵀ (DSTEMR,
@@ -244,6 +262,24 @@ bool symmetricSpectralSolve(const Matrix& a, const Matrix& c, const SpectralWeig
     projected = weights(eig.values).asDiagonal() * projected;
     x.resize(n, c.cols());
     gemm(Op::None, eig.vectors, Op::None, projected, x);
+    return true;
+}
+
+bool generalEigenvalues(Matrix&& a, Eigen::VectorXcd& out) {
+    pinOpenBlasToOneThread();
+    if (a.rows() != a.cols())
+        throw NumericalError("LAPACK eigenvalues: a " + std::to_string(a.rows()) + " x " +
+                             std::to_string(a.cols()) + " matrix is not square");
+    const blasint n = dim(a.rows(), "side");
+    out.resize(n);
+    if (n == 0)
+        return true;
+    Vector re(n), im(n);
+    if (LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', n, a.data(), n, re.data(), im.data(), nullptr, 1,
+                      nullptr, 1) != 0)
+        return false;
+    for (blasint i = 0; i < n; ++i)
+        out(i) = {re(i), im(i)};
     return true;
 }
 

@@ -53,10 +53,9 @@ void recordSpectrum(const Vector& lambda, RegressionDiagnostics& diagnostics) {
 
 /// A ridge solve never decomposes the Gram; its eigenvalues alone (no vectors) for the record.
 void recordRidgeSpectrum(const Matrix& gram, RegressionDiagnostics& diagnostics) {
-    Eigen::SelfAdjointEigenSolver<Matrix> eigen(gram.rows());
-    eigen.compute(gram, Eigen::EigenvaluesOnly);
-    if (eigen.info() == Eigen::Success)
-        recordSpectrum(eigen.eigenvalues(), diagnostics);
+    Vector lambda;
+    if (blas::symmetricEigenvalues(Matrix(gram), lambda))
+        recordSpectrum(lambda, diagnostics);
 }
 
 Matrix solveMinNorm(const Matrix& gram, const Matrix& cross, RegressionDiagnostics* diagnostics) {

@@ -137,8 +137,9 @@ private slots:
                                 "health_spectral_radius|health_modes_outside|health_warnings"));
         for (const auto& row : rows)
             QCOMPARE(row.size(), rows[0].size());
-        QCOMPARE(join(rows[2]), QStringLiteral("monomial|linear|2|1|true|ok||14|15|17||ok|0.15|0.15|"
-                                               "20|ok|0.1|0.1|90|ok|0.2|0.2|40|0.5|0.5|0.0||||||"));
+        QCOMPARE(join(rows[2]),
+                 QStringLiteral("monomial|linear|2|1|true|ok||14|15|17||ok|0.15|0.15|"
+                                "20|ok|0.1|0.1|90|ok|0.2|0.2|40|0.5|0.5|0.0||||||"));
         // A refused cell: its reason (quoted: it has a comma), empty numbers, never "nan".
         QCOMPARE(join(rows[4]), QStringLiteral("monomial|bilinear|2|1|false|refused|needs 9 GiB, "
                                                "has 1 GiB|14|15|17||refused||||refused||||"

@@ -32,6 +32,10 @@ struct SymmetricEigen {
 /// DSYEVR, all eigenpairs; `a` is consumed as workspace). False when LAPACK reports failure.
 [[nodiscard]] bool symmetricEigen(Matrix&& a, SymmetricEigen& out);
 
+/// The eigenvalues (ascending) alone of the symmetric matrix whose lower triangle `a` holds
+/// (DSYEVR without vectors; `a` is consumed). False when LAPACK reports failure.
+[[nodiscard]] bool symmetricEigenvalues(Matrix&& a, Vector& values);
+
 /// Weights f(λ) for the ascending eigenvalues λ of a symmetric matrix.
 using SpectralWeights = std::function<Vector(const Vector& ascendingEigenvalues)>;
 
@@ -43,6 +47,11 @@ using SpectralWeights = std::function<Vector(const Vector& ascendingEigenvalues)
 /// 2n³ back-transformation. False when LAPACK reports failure.
 [[nodiscard]] bool symmetricSpectralSolve(const Matrix& a, const Matrix& c,
                                           const SpectralWeights& weights, Matrix& x);
+
+/// The eigenvalues of a general square matrix (LAPACK DGEEV without eigenvectors: a blocked
+/// Hessenberg reduction and the multishift QR); `a` is consumed. False when LAPACK reports
+/// failure (the QR iteration did not converge).
+[[nodiscard]] bool generalEigenvalues(Matrix&& a, Eigen::VectorXcd& out);
 
 /// X = A⁻¹ B for the symmetric positive-definite A whose lower triangle `a` holds (DPOTRF,
 /// DPOTRS), overwriting `b` with X. False (b unchanged) when A is not numerically positive

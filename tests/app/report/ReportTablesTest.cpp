@@ -4,6 +4,7 @@
 #include "SyntheticSweep.h"
 #include "TestSupport.h"
 
+#include "report/HealthTable.h"
 #include "report/ResultsCsv.h"
 #include "report/SweepTables.h"
 #include "report/Table.h"
@@ -104,6 +105,34 @@ private slots:
         QVERIFY(!kw::degreeTable(r, 1).has_value());
         QCOMPARE(kw::sweepTables(r).size(), std::size_t(3));
         QCOMPARE(kw::sweepTables(kwtest::syntheticSweep()).size(), std::size_t(4));
+    }
+
+    // A cell whose fit has health warnings (docs/health.md) gets a row in the report's Health
+    // table and its words in results.csv; a sweep without any has no such table.
+    void healthWarningsAreTabled() {
+        auto r = kwtest::syntheticSweep();
+        QVERIFY(!kw::healthTable(r).has_value());
+        koopman::FitHealth h;
+        h.regression = koopman::RegressionHealth{10, 210, 10, 3.5e13, std::nullopt, "kernel",
+                                                 200, {"column 11"}, 0, {}};
+        h.stability = koopman::StabilityHealth{"A", 1.25, 1, ""};
+        h.warnings = {"interpolating fit: 10 snapshot pairs for 210 regressor columns",
+                      "unstable model: spectral radius 1.25"};
+        r.cells[2].outcome.health = h;
+        const auto t = kw::healthTable(r);
+        QVERIFY(t.has_value());
+        QCOMPARE(t->rows.size(), std::size_t(1));
+        QCOMPARE(t->rows[0][0], r.cells[2].label());
+        QCOMPARE(t->rows[0][1], std::string("10 / 210"));
+        QCOMPARE(t->rows[0][2], std::string("3.5e+13"));
+        QCOMPARE(t->rows[0][3], std::string("1.25"));
+        QVERIFY(t->rows[0][4].find("interpolating fit") != std::string::npos);
+        QCOMPARE(kw::sweepTables(r).back().id, std::string("Health"));
+        const auto rows = parseCsv(kw::resultsCsv(r, kwtest::syntheticSession()));
+        const auto& last = rows[3];
+        QCOMPARE(last[last.size() - 6], std::string("10"));
+        QCOMPARE(last[last.size() - 2], std::string("1"));
+        QVERIFY(last.back().find("; unstable model") != std::string::npos);
     }
 
     void markdownRendering() {

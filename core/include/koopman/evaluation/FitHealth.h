@@ -3,7 +3,7 @@
 /// @brief The numerical health of one fit (docs/health.md): how well-posed its least squares
 /// was, whether the fitted model is stable, how far the test data leave the training range,
 /// and warnings in words for what makes an `ok` fit meaningless. Computed by runFit for every
-/// fit that produced a model; carried by `fit --json`, sweep results, reports and the GUI.
+/// fit that produced a model; carried by the `fit` JSON, sweep results, reports and the GUI.
 #include "koopman/Types.h"
 #include "koopman/data/Part.h"
 #include "koopman/data/Session.h"

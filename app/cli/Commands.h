@@ -14,6 +14,7 @@ int runSimulateCommand(const QStringList& arguments);
 int runSweepCommand(const QStringList& arguments);
 int runFitCommand(const QStringList& arguments);
 int runPredictCommand(const QStringList& arguments);
+int runAnalyzeCommand(const QStringList& arguments);
 int runRigCommand(const QStringList& arguments);
 int runRecordCommand(const QStringList& arguments);
 

@@ -33,6 +33,8 @@ const Command kCommands[] = {
     {"sweep", "Algorithm 1: every basis x model x degree, best degree, report", true, kwcli::runSweepCommand},
     {"fit", "fit one model and score it on the training and test parts", false, kwcli::runFitCommand},
     {"predict", "free-run a saved model (MODEL.json) on a session's runs", false, kwcli::runPredictCommand},
+    {"analyze", "modes, frequency response, horizon curve and residuals of a saved model", false,
+     kwcli::runAnalyzeCommand},
     {"rig", "serve a virtual rig (soft2d, soft3d) on a pseudo-terminal", false, kwcli::runRigCommand},
     {"record", "record a run from a rig on a serial port into a session", false, kwcli::runRecordCommand},
 };

@@ -2,6 +2,7 @@
 
 #include "gui/ResultsExport.h"
 #include "gui/Workspace.h"
+#include "gui/panels/AnalysisPanel.h"
 #include "gui/panels/LogPanel.h"
 #include "gui/panels/ModelSetupPanel.h"
 #include "gui/panels/PlotsPanel.h"
@@ -40,11 +41,13 @@ namespace kw {
 MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
     : QMainWindow(parent), registry_(registry), session_(new SessionPanel(this)),
       setup_(new ModelSetupPanel(registry, this)), results_(new ResultsPanel(this)),
-      plots_(new PlotsPanel(this)), log_(new LogPanel(this)), runner_(new JobRunner(registry, 0, this)),
+      plots_(new PlotsPanel(this)), analysis_(new AnalysisPanel(this)), log_(new LogPanel(this)), runner_(new JobRunner(registry, 0, this)),
       progress_(new QProgressBar(this)), cancel_(new QPushButton(tr("Cancel"), this)),
       status_(new QLabel(this)) {
     setWindowTitle(tr("Koopman Workbench"));
     setCentralWidget(plots_);
+    // The analysis of the selected model (docs/analysis.md) is one more tab of the plots.
+    plots_->tabs()->addTab(analysis_, tr("Analysis"));
     auto dock = [this](QWidget* w, const QString& title, const QString& name, Qt::DockWidgetArea area) {
         auto* d = new QDockWidget(title, this);
         d->setObjectName(name);
@@ -121,9 +124,12 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
     connect(setup_, &ModelSetupPanel::sweepRequested, this, &MainWindow::runSweep);
     connect(cancel_, &QPushButton::clicked, this, &MainWindow::cancelJob);
     connect(plots_, &PlotsPanel::errorOccurred, log_, &LogPanel::warning);
+    connect(analysis_, &AnalysisPanel::errorOccurred, log_, &LogPanel::warning);
     connect(results_, &ResultsPanel::selectionChanged, this, [this] {
-        if (const ResultEntry* e = results_->selected(); e && session_->hasSession())
+        if (const ResultEntry* e = results_->selected(); e && session_->hasSession()) {
             plots_->showEntry(*e, session_->sharedSession());
+            analysis_->showEntry(*e, session_->sharedSession());
+        }
     });
     connect(runner_, &JobRunner::started, this, [this](quint64, const QString& what) {
         cancel_->setEnabled(true);
@@ -403,7 +409,9 @@ QString MainWindow::saveScreenshots(const QString& folder) {
 
 void MainWindow::exportCurrentPlot() {
     const QList<QCustomPlot*> plots = plots_->plots();
-    QCustomPlot* plot = plots.value(plots_->tabs()->currentIndex(), plots.first());
+    QCustomPlot* plot = plots_->tabs()->currentWidget() == analysis_
+                            ? analysis_->currentPlot()
+                            : plots.value(plots_->tabs()->currentIndex(), plots.first());
     const QString path = QFileDialog::getSaveFileName(this, tr("Export plot"), QStringLiteral("plot.png"),
                                                       tr("PNG (*.png);;PDF (*.pdf);;SVG (*.svg)"));
     if (path.isEmpty())

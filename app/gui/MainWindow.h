@@ -10,6 +10,7 @@ class QPushButton;
 
 namespace kw {
 
+class AnalysisPanel;
 class JobRunner;
 class LogPanel;
 class ModelSetupPanel;
@@ -30,6 +31,7 @@ public:
     [[nodiscard]] ModelSetupPanel* modelSetupPanel() const { return setup_; }
     [[nodiscard]] ResultsPanel* resultsPanel() const { return results_; }
     [[nodiscard]] PlotsPanel* plotsPanel() const { return plots_; }
+    [[nodiscard]] AnalysisPanel* analysisPanel() const { return analysis_; }
     [[nodiscard]] LogPanel* logPanel() const { return log_; }
     [[nodiscard]] JobRunner* jobRunner() const { return runner_; }
     [[nodiscard]] const PluginRegistry& registry() const { return registry_; }
@@ -74,6 +76,7 @@ private:
     ModelSetupPanel* setup_;
     ResultsPanel* results_;
     PlotsPanel* plots_;
+    AnalysisPanel* analysis_;
     LogPanel* log_;
     JobRunner* runner_;
     QProgressBar* progress_;

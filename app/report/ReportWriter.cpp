@@ -1,5 +1,6 @@
 #include "report/ReportWriter.h"
 
+#include "report/AnalysisPlots.h"
 #include "report/FigureSupport.h"
 #include "report/NrmseBarChart.h"
 #include "report/Provenance.h"
@@ -89,6 +90,10 @@ void writeFigures(ReportFiles& files, const koopman::SweepResult& result,
             files.files.push_back(base.string() + ".pdf");
         }
     }
+    // Poles and Bode of the best models (docs/analysis.md).
+    for (auto& f : writeAnalysisFigures(result, session, files.folder, options.figureWidth,
+                                        options.figureHeight, files.warnings))
+        files.files.push_back(std::move(f));
     if (koopman::partsOf(session, koopman::PartRole::Test).empty()) {
         files.warnings.push_back("report: the session has no test part, so no trace figure");
         return;

@@ -85,6 +85,8 @@ nlohmann::json savedModelJson(const FitOutcome& outcome, const Session& session,
             {"inputs", channelsJson(session.inputs)},
             {"outputs", channelsJson(session.outputs)},
             {"delays", outcome.config.delays},
+            {"sample_period", session.samplePeriod > 0.0 ? nlohmann::json(session.samplePeriod)
+                                                          : nlohmann::json(nullptr)},
             {"nrmse", {{"train", nrmseOrNull(outcome.train)}, {"test", nrmseOrNull(outcome.test)}}},
             {"workbench", workbenchVersion.empty() ? std::string("unknown") : workbenchVersion}};
 }
@@ -156,6 +158,9 @@ SavedModel loadSavedModel(const nlohmann::json& saved, const PluginLookup& plugi
     out.config.inputs = static_cast<int>(out.inputs.size());
     out.config.outputs = static_cast<int>(out.outputs.size());
     out.nrmse = saved.value("nrmse", nlohmann::json::object());
+    if (saved.contains("sample_period") && saved["sample_period"].is_number() &&
+        saved["sample_period"].get<double>() > 0.0)
+        out.samplePeriod = saved["sample_period"].get<double>();
     return out;
 }
 

@@ -24,3 +24,14 @@ endforeach()
 
 # The progress line of long fits and sweeps.
 kw_add_test(test_progress_line SOURCES ProgressLineTest.cpp LIBS koopman_cli LABELS app cli)
+
+# koopman-cli analyze: its numbers reproduced from MODEL.json read from disk (docs/analysis.md).
+kw_add_test(test_analyze_cli SOURCES AnalyzeCliTest.cpp LIBS koopman_registry LABELS app cli)
+if(TARGET koopman-cli)
+    add_dependencies(test_analyze_cli koopman-cli)
+endif()
+foreach(plugin kw_basis_monomial kw_model_linear kw_model_nonlinear kw_model_ssm)
+    if(TARGET ${plugin})
+        add_dependencies(test_analyze_cli ${plugin})
+    endif()
+endforeach()

@@ -81,6 +81,21 @@ private slots:
         }
     }
 
+    void analysisFiguresOfTheBestLinearModels() {
+        // Poles and Bode of the best KLM and of the SSM (docs/analysis.md); the KNM has no
+        // state matrix, so neither.
+        for (const char* name : {"fig-poles-klm.png", "fig-poles-klm.pdf", "fig-bode-klm.png",
+                                 "fig-bode-klm.pdf", "fig-poles-ssm.png", "fig-bode-ssm.png"}) {
+            QVERIFY2(std::filesystem::exists(file(name)), name);
+            QVERIFY2(std::find(files_.files.begin(), files_.files.end(), file(name)) !=
+                         files_.files.end(), name);
+        }
+        QVERIFY(!std::filesystem::exists(file("fig-poles-knm.png")));
+        QVERIFY(!std::filesystem::exists(file("fig-bode-knm.png")));
+        const QImage bode(QString::fromStdString(file("fig-bode-klm.png").string()));
+        QCOMPARE(bode.size(), QSize(800, 720));
+    }
+
     void pngsDecodeAtTheirSize() {
         for (const char* name : {"fig-modeling-nrmse-d1.png", "fig-prediction-nrmse-d1.png"}) {
             const QImage image(QString::fromStdString(file(name).string()));

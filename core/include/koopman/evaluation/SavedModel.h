@@ -31,6 +31,7 @@ struct SavedModel {
     /// model's own config when a file has none).
     ModelConfig config;
     nlohmann::json nrmse;            ///< {"train", "test"} as scored when it was saved
+    double samplePeriod = 0.0;       ///< "sample_period": Ts of its session in s (0: not saved)
 };
 
 /// Rebuilds a saved model. Throws InputError naming the field for a wrong format, a version

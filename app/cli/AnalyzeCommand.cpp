@@ -58,7 +58,12 @@ std::vector<double> frequencyGridOption(const QCommandLineParser& parser) {
     try {
         return koopman::logFrequencyGrid(lo, hi, n);
     } catch (const koopman::InputError& e) {
-        throw CliError(e.what());
+        // The core says "frequency range: …"; the user typed --freq-range.
+        std::string why = e.what();
+        const std::string prefix = "frequency range: ";
+        if (why.rfind(prefix, 0) == 0)
+            why = why.substr(prefix.size());
+        throw CliError("--freq-range: " + why);
     }
 }
 

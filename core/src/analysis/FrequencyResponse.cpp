@@ -42,7 +42,7 @@ bool solveShiftedHessenberg(const Matrix& h, Complex z, ComplexMatrix& rhs) {
             rhs.row(k + 1) -= l * rhs.row(k);
         }
     }
-    for (Index k = n - 1; k >= 0; --k) {
+    for (Index k = n - 1; k >= 0; k -= 1) {
         if (m(k, k) == Complex(0.0))
             return false;
         if (k + 1 < n)
@@ -56,10 +56,10 @@ bool solveShiftedHessenberg(const Matrix& h, Complex z, ComplexMatrix& rhs) {
 
 std::vector<double> logFrequencyGrid(double lo, double hi, int n) {
     if (!(lo > 0.0) || !std::isfinite(lo) || !std::isfinite(hi) || !(hi >= lo))
-        throw InputError("--freq-range: expected 0 < LO <= HI, got LO = " + number(lo) +
+        throw InputError("frequency range: expected 0 < LO <= HI, got LO = " + number(lo) +
                          ", HI = " + number(hi));
     if (n < 1)
-        throw InputError("--freq-range: expected N >= 1 points, got " + std::to_string(n));
+        throw InputError("frequency range: expected N >= 1 points, got " + std::to_string(n));
     std::vector<double> f(static_cast<std::size_t>(n));
     const double a = std::log10(lo), b = std::log10(hi);
     for (int i = 0; i < n; ++i)

@@ -161,7 +161,7 @@ ModelAnalysis analyzeModel(const AnalysisSubject& subject, const AnalysisRequest
     out.samplePeriod = out.hasSamplePeriod ? subject.samplePeriod : 1.0;
     out.samplePeriodSource = out.hasSamplePeriod ? subject.samplePeriodSource : "none";
     if (request.horizon < 1)
-        throw InputError("--horizon: expected an integer >= 1, got " +
+        throw InputError("horizon: expected an integer >= 1, got " +
                          std::to_string(request.horizon));
     analyzeStateMatrix(subject, request, out);
     if (subject.session)

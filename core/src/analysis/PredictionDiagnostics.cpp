@@ -9,7 +9,7 @@ namespace koopman {
 HorizonCurve horizonCurve(const Model& model, const std::vector<Part>& scaledParts, int maxHorizon,
                           CancelFlag cancel) {
     if (maxHorizon < 1)
-        throw InputError("--horizon: expected an integer >= 1, got " + std::to_string(maxHorizon));
+        throw InputError("horizon: expected an integer >= 1, got " + std::to_string(maxHorizon));
     HorizonCurve curve;
     for (int h = 1; h <= maxHorizon; ++h) {
         if (cancel && cancel->load())

@@ -15,7 +15,7 @@
 namespace koopman {
 
 /// `n` frequencies from `lo` to `hi` (both > 0, lo <= hi), equally spaced in log f; n = 1
-/// gives {lo}. Throws InputError naming --freq-range for a bad grid.
+/// gives {lo}. Throws InputError ("frequency range: …") for a bad grid.
 [[nodiscard]] std::vector<double> logFrequencyGrid(double lo, double hi, int n);
 
 /// The default grid: 200 points from Nyquist / 1000 to Nyquist = 1 / (2 Ts).

@@ -21,7 +21,8 @@
 namespace koopman {
 
 struct AnalysisRequest {
-    /// The frequency grid (--freq-range); empty: defaultFrequencyGrid of the sample time.
+    /// The frequency grid (the CLI's frequency range); empty: defaultFrequencyGrid of the sample
+    /// time.
     std::vector<double> frequencies;
     int horizon = 50; ///< H of the error-versus-horizon curve
     int maxLag = 25;  ///< residual correlations for lags 0 … maxLag

@@ -16,6 +16,9 @@ endfunction()
 kw_test_plugin(kwtest_a_constant_basis ConstantBasisPlugin.cpp constant_basis.json)
 kw_test_plugin(kwtest_b_constant_basis_duplicate ConstantBasisPlugin.cpp constant_basis.json)
 kw_test_plugin(kwtest_c_wrong_api ConstantBasisPlugin.cpp wrong_api.json)
+# Built against today's headers but declaring the API before the kernel-route virtuals: a
+# real plugin of that age has another vtable, so the registry must skip it.
+kw_test_plugin(kwtest_c_api_one ConstantBasisPlugin.cpp api_one.json)
 kw_test_plugin(kwtest_d_missing_symbol ConstantBasisPlugin.cpp constant_basis_other.json
                KW_FIXTURE_MISSING_SYMBOL)
 kw_test_plugin(kwtest_e_wrong_iid WrongIidPlugin.cpp wrong_iid.json)
@@ -25,5 +28,5 @@ set_target_properties(kwtest_g_not_a_plugin PROPERTIES LIBRARY_OUTPUT_DIRECTORY 
 
 kw_add_test(test_plugin_registry SOURCES PluginRegistryTest.cpp LIBS koopman_registry)
 add_dependencies(test_plugin_registry kwtest_a_constant_basis kwtest_b_constant_basis_duplicate
-                 kwtest_c_wrong_api kwtest_d_missing_symbol kwtest_e_wrong_iid kwtest_f_echo_model
+                 kwtest_c_wrong_api kwtest_c_api_one kwtest_d_missing_symbol kwtest_e_wrong_iid kwtest_f_echo_model
                  kwtest_g_not_a_plugin)

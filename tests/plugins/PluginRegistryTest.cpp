@@ -44,6 +44,9 @@ private slots:
         registry.load();
         QVERIFY(reasonFor(registry, "kwtest_b_constant_basis_duplicate").contains("duplicate"));
         QVERIFY(reasonFor(registry, "kwtest_c_wrong_api").contains("API version 99"));
+        QVERIFY(reasonFor(registry, "kwtest_c_api_one")
+                    .contains("speaks API version 1, this build speaks 2"));
+        QVERIFY(!registry.basis("test-api-one"));
         QVERIFY(reasonFor(registry, "kwtest_d_missing_symbol").contains("cannot load"));
         QVERIFY(reasonFor(registry, "kwtest_e_wrong_iid").contains("org.example.SomethingElse"));
         QVERIFY(reasonFor(registry, "kwtest_g_not_a_plugin").contains("not a Qt plugin"));

@@ -5,7 +5,7 @@
 ///
 /// ```json
 /// { "id": "monomial", "name": "Monomial", "kind": "basis", "version": "1.0",
-///   "apiVersion": 1, "description": "...",
+///   "apiVersion": 2, "description": "...",
 ///   "parameters": [ { "name": "degree", "label": "ρ", "type": "int", "default": 2,
 ///                     "min": 1, "max": 12, "description": "..." } ] }
 /// ```
@@ -17,8 +17,10 @@
 
 namespace koopman {
 
-/// The plugin API this build speaks; a plugin whose `apiVersion` differs is skipped.
-constexpr int kPluginApiVersion = 1;
+/// The plugin API this build speaks; a plugin whose `apiVersion` differs is skipped. 2: the
+/// factories gained the kernel-route virtuals (createKernel, kernelRouteEstimate,
+/// createKernelRoute), so a plugin built against 1 has another vtable and must not load.
+constexpr int kPluginApiVersion = 2;
 
 struct PluginMetadata {
     std::string id;

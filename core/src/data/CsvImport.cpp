@@ -2,6 +2,7 @@
 #include "CsvTable.h"
 #include "NumberText.h"
 #include "koopman/Error.h"
+#include "koopman/data/SafeInput.h"
 #include "koopman/data/SessionIo.h"
 
 #include <algorithm>
@@ -16,7 +17,7 @@ std::string columnList(const std::vector<std::string>& header) {
     std::string s;
     for (std::size_t c = 1; c < header.size(); ++c)
         s += (s.empty() ? "" : ", ") + header[c];
-    return s;
+    return printable(s, 4 * kMaxQuotedChars);
 }
 
 /// Indices (into the header) of the named columns; throws naming the file and the column.
@@ -27,10 +28,10 @@ std::vector<Index> resolve(const std::vector<std::string>& names,
     for (const std::string& name : names) {
         const auto it = std::find(header.begin(), header.end(), name);
         if (it == header.end())
-            throw InputError(place + "no column '" + name + "' for the " + role +
+            throw InputError(place + "no column '" + printable(name) + "' for the " + role +
                              "s (the columns are: " + columnList(header) + ")");
         if (it == header.begin())
-            throw InputError(place + "column '" + name +
+            throw InputError(place + "column '" + printable(name) +
                              "' is the time column (the first); it "
                              "can not be an " +
                              role);
@@ -76,11 +77,11 @@ Session loadCsvSession(const fs::path& csv, const CsvColumns& columns) {
     std::vector<Index> out = resolve(columns.outputs, header, place, "output");
     for (Index c : in)
         if (std::count(in.begin(), in.end(), c) > 1 || std::count(out.begin(), out.end(), c) > 0)
-            throw InputError(place + "column '" + header[static_cast<std::size_t>(c)] +
+            throw InputError(place + "column '" + printable(header[static_cast<std::size_t>(c)]) +
                              "' is chosen twice (a column is one input or one output)");
     for (Index c : out)
         if (std::count(out.begin(), out.end(), c) > 1)
-            throw InputError(place + "column '" + header[static_cast<std::size_t>(c)] +
+            throw InputError(place + "column '" + printable(header[static_cast<std::size_t>(c)]) +
                              "' is chosen twice as an output");
     // One list given: every other column is the other role. Both given: the columns left
     // over are kept as aux channels (plotted, saved, used by no model).
@@ -102,7 +103,7 @@ Session loadCsvSession(const fs::path& csv, const CsvColumns& columns) {
     for (Index k = 1; k < table.values.rows(); ++k)
         if (!(table.values(k, 0) > table.values(k - 1, 0)))
             throw InputError(place + "row " + std::to_string(k + 2) + " (sample " +
-                             std::to_string(k) + "), column '" + header[0] + "': time " +
+                             std::to_string(k) + "), column '" + printable(header[0]) + "': time " +
                              detail::formatNumber(table.values(k, 0)) +
                              " does not increase (previous sample at " +
                              detail::formatNumber(table.values(k - 1, 0)) + ")");

@@ -2,9 +2,8 @@
 
 #include "NumberText.h"
 #include "koopman/Error.h"
+#include "koopman/data/SafeInput.h"
 
-#include <fstream>
-#include <sstream>
 #include <string_view>
 
 namespace koopman::detail {
@@ -17,12 +16,10 @@ std::string readWholeFile(const std::filesystem::path& file, const CsvReadOption
         throw InputError(placeOf(options) + "file not found");
     if (std::filesystem::is_directory(file, ec))
         throw InputError(placeOf(options) + "is a folder, not a CSV file");
-    std::ifstream in(file, std::ios::binary);
-    if (!in)
-        throw InputError(placeOf(options) + "can not be opened for reading");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
+    // The place without its ": " (readRegularFile adds it).
+    std::string place = placeOf(options);
+    place.erase(place.find_last_not_of(", :") + 1);
+    return readRegularFile(file, kMaxRunFileBytes, place);
 }
 
 std::vector<std::string_view> splitLines(std::string_view text) {
@@ -84,7 +81,8 @@ std::string parseRow(std::string_view line, const std::vector<std::string>& head
     for (std::size_t c = 0; c < fields.size(); ++c) {
         const NumberStatus status = parseNumber(fields[c], row[c]);
         if (status != NumberStatus::Ok)
-            return "column '" + header[c] + "': " + describeBadNumber(status, fields[c]);
+            return "column '" + printable(header[c], kMaxQuotedChars) +
+                   "': " + describeBadNumber(status, fields[c]);
     }
     return {};
 }
@@ -92,25 +90,39 @@ std::string parseRow(std::string_view line, const std::vector<std::string>& head
 } // namespace
 
 std::string placeOf(const CsvReadOptions& options) {
-    return options.displayName + ": " + (options.run.empty() ? "" : "run '" + options.run + "', ");
+    return printable(options.displayName) + ": " +
+           (options.run.empty() ? "" : "run '" + printable(options.run) + "', ");
 }
 
 CsvTable readCsvTable(const std::filesystem::path& file, const CsvReadOptions& options) {
     std::string text = readWholeFile(file, options);
     if (text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0)
         text.erase(0, 3); // a UTF-8 byte order mark, as spreadsheet programs write it
-    const std::vector<std::string_view> lines = splitLines(text);
+    std::vector<std::string_view> lines = splitLines(text);
     if (lines.empty())
         throw InputError(placeOf(options) + "empty file (no header, no data)");
-
     CsvTable table;
+    // splitLines dropped only blank lines at the end: the last line kept ends the text when
+    // the file has no final newline (trailing blanks aside).
+    if (options.unterminatedLastLineIsTorn && lines.size() > 1) {
+        const std::string_view last = lines.back();
+        const std::size_t after = static_cast<std::size_t>(last.data() - text.data()) + last.size();
+        if (text.find('\n', after) == std::string::npos) {
+            table.warnings.push_back(rowPlace(options, lines.size() - 1) +
+                                     ": ignored the last line, cut before its end (no newline "
+                                     "after it): a torn line is never a sample");
+            lines.pop_back();
+        }
+    }
+
     std::vector<std::string_view> fields;
     splitFields(lines[0], fields);
     for (std::size_t c = 0; c < fields.size(); ++c) {
         table.header.push_back(headerName(fields[c]));
         for (std::size_t before = 0; before < c; ++before)
             if (table.header[before] == table.header[c])
-                throw InputError(placeOf(options) + "column '" + table.header[c] +
+                throw InputError(placeOf(options) + "column '" +
+                                 printable(table.header[c], kMaxQuotedChars) +
                                  "' appears twice in the header (columns " +
                                  std::to_string(before + 1) + " and " + std::to_string(c + 1) +
                                  ")");

@@ -24,12 +24,17 @@ struct CsvReadOptions {
     bool tolerateTornLastLine = false;
     /// Accept a header-only file (an incomplete recording that has not got a sample yet).
     bool allowNoRows = false;
+    /// A session's run file: the workbench writes whole lines only, so a last data line
+    /// without its newline was cut by an interruption (it may end inside a number and still
+    /// parse). When set it is never a sample: dropped with a warning naming the row.
+    bool unterminatedLastLineIsTorn = false;
 };
 
 /// Throws InputError naming file, run, row (the file's line number, the header being row 1)
 /// with the 0-based sample index, and column for: a missing or empty file, a header-only
 /// file, a row with the wrong number of fields, an empty / non-numeric / NaN / infinite /
-/// out-of-range cell, and a column name repeated in the header.
+/// out-of-range cell, and a column name repeated in the header; also a file that is not a
+/// regular file or is larger than kMaxRunFileBytes (koopman/data/SafeInput.h).
 [[nodiscard]] CsvTable readCsvTable(const std::filesystem::path& file,
                                     const CsvReadOptions& options);
 

@@ -2,6 +2,7 @@
 /// (Bruder et al.'s soft-robot data) or struct arrays, elements with fields t, u, y.
 #include "NumberText.h"
 #include "koopman/Error.h"
+#include "koopman/data/SafeInput.h"
 #include "koopman/data/SessionIo.h"
 
 #include <matio.h>
@@ -298,10 +299,12 @@ void readVariable(matvar_t* var, const char* variable, const std::string& runPre
 
 Session loadMatSession(const fs::path& path) {
     installMatioLog();
-    const std::string filePlace = path.generic_string() + ": ";
+    const std::string filePlace = printable(path.generic_string()) + ": ";
     std::error_code ec;
-    if (!fs::is_regular_file(path, ec))
+    if (!fs::exists(path, ec))
         throw InputError(filePlace + "no such file");
+    // libmatio opens the file itself: a FIFO would block it, /dev/zero feed it forever.
+    requireRegularFile(path, kMaxRunFileBytes, path.generic_string());
     lastMatioMessage.clear();
     std::unique_ptr<mat_t, MatCloser> mat(Mat_Open(path.string().c_str(), MAT_ACC_RDONLY));
     if (!mat)

@@ -1,5 +1,7 @@
 #include "NumberText.h"
 
+#include "koopman/data/SafeInput.h"
+
 #include <charconv>
 #include <cmath>
 #include <system_error>
@@ -36,7 +38,7 @@ NumberStatus parseNumber(std::string_view text, double& value) {
 }
 
 std::string describeBadNumber(NumberStatus status, std::string_view text) {
-    const std::string quoted = "'" + std::string(trimBlanks(text)) + "'";
+    const std::string quoted = "'" + printable(trimBlanks(text), kMaxQuotedChars) + "'";
     switch (status) {
     case NumberStatus::Ok:
         return "a valid number";

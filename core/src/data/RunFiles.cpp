@@ -1,6 +1,7 @@
 #include "RunFiles.h"
 
 #include "koopman/Error.h"
+#include "koopman/data/SafeInput.h"
 
 #include <cctype>
 #include <set>
@@ -11,9 +12,9 @@ namespace koopman::detail {
 
 fs::path runFilePath(const fs::path& folder, const Run& run) {
     const fs::path relative = fs::path(run.file).lexically_normal();
-    const std::string session =
-        (folder / "session.json").generic_string() + ": run '" + run.name + "': ";
-    const std::string place = session + "file '" + run.file + "' ";
+    const std::string session = printable((folder / "session.json").generic_string()) +
+                                ": run '" + printable(run.name) + "': ";
+    const std::string place = session + "file '" + printable(run.file) + "' ";
     if (run.file.empty())
         throw InputError(session + "no file given");
     if (relative.is_absolute() || relative.has_root_name() || relative.has_root_directory())
@@ -21,7 +22,15 @@ fs::path runFilePath(const fs::path& folder, const Run& run) {
                                  "session folder and stay inside it");
     if (relative.empty() || relative == "." || *relative.begin() == "..")
         throw InputError(place + "lies outside the session folder; run files must stay inside it");
-    return folder / relative;
+    return resolveInside(folder, relative, place);
+}
+
+void markUnusable(const Session& session, Run& run, const std::string& reason) {
+    run.problem = printable(reason);
+    run.t.resize(0);
+    run.u.resize(0, session.inputCount());
+    run.y.resize(0, session.outputCount());
+    run.aux.resize(0, static_cast<Index>(session.aux.size()));
 }
 
 bool isIncompleteRecording(const Run& run) {
@@ -34,9 +43,10 @@ bool isIncompleteRecording(const Run& run) {
 
 std::string runPlace(const Session& session, const Run& run) {
     if (!run.file.empty())
-        return (session.folder / run.file).generic_string() + ": run '" + run.name + "'";
-    const std::string source = session.source.generic_string();
-    return (source.empty() ? std::string() : source + ": ") + "run '" + run.name + "'";
+        return printable((session.folder / run.file).generic_string()) + ": run '" +
+               printable(run.name) + "'";
+    const std::string source = printable(session.source.generic_string());
+    return (source.empty() ? std::string() : source + ": ") + "run '" + printable(run.name) + "'";
 }
 
 std::vector<std::string> assignRunFiles(const Session& session) {

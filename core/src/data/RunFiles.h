@@ -10,7 +10,8 @@
 namespace koopman::detail {
 
 /// folder / run.file, after checking that the file stays inside the folder (no absolute
-/// path, no `..` climbing out). Throws InputError naming the run and the file.
+/// path, no `..` climbing out, no symbolic link on the way leading out of the resolved
+/// folder). Throws InputError naming the run and the file, never what the file holds.
 [[nodiscard]] std::filesystem::path runFilePath(const std::filesystem::path& folder,
                                                 const Run& run);
 
@@ -21,6 +22,10 @@ namespace koopman::detail {
 /// A run recorded from a rig whose recording has not ended well (`recording.complete` false):
 /// its last line may be torn and it may have no sample yet (CONTRACT.md).
 [[nodiscard]] bool isIncompleteRecording(const Run& run);
+
+/// Marks `run` unusable with `reason` (made printable) and drops its samples, keeping the
+/// channel counts of `session` (Run::problem).
+void markUnusable(const Session& session, Run& run, const std::string& reason);
 
 /// "<folder>/<file>: run 'name'" (or "<source>: run 'name'" for a run without a file): how
 /// every message about a run starts.

@@ -4,6 +4,7 @@
 #include "RunFiles.h"
 #include "SessionJson.h"
 #include "koopman/Error.h"
+#include "koopman/data/SafeInput.h"
 #include "koopman/data/SessionIo.h"
 
 #include <algorithm>
@@ -19,20 +20,11 @@ namespace koopman {
 
 namespace {
 
-std::string readText(const fs::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in)
-        throw InputError(file.string() + ": can not be opened for reading");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
 std::string joined(const std::vector<std::string>& names) {
     std::string s;
     for (const std::string& n : names)
         s += (s.empty() ? "" : ",") + n;
-    return s;
+    return printable(s, 4 * kMaxQuotedChars);
 }
 
 void checkHeader(const std::vector<std::string>& header, const std::vector<std::string>& expected,
@@ -42,8 +34,9 @@ void checkHeader(const std::vector<std::string>& header, const std::vector<std::
     std::string why;
     for (std::size_t c = 0; c < std::min(header.size(), expected.size()) && why.empty(); ++c)
         if (header[c] != expected[c])
-            why = "column " + std::to_string(c + 1) + " is '" + header[c] + "' where '" +
-                  expected[c] + "' is expected";
+            why = "column " + std::to_string(c + 1) + " is '" +
+                  printable(header[c], kMaxQuotedChars) + "' where '" + printable(expected[c]) +
+                  "' is expected";
     if (why.empty())
         why = std::to_string(header.size()) + " columns where the session's channels give " +
               std::to_string(expected.size());
@@ -59,6 +52,7 @@ void loadRunData(Session& s, Run& run, const std::vector<std::string>& expected)
     options.run = run.name;
     options.tolerateTornLastLine = detail::isIncompleteRecording(run);
     options.allowNoRows = options.tolerateTornLastLine;
+    options.unterminatedLastLineIsTorn = true;
     detail::CsvTable table = detail::readCsvTable(file, options);
     checkHeader(table.header, expected, options);
     const Index m = s.inputCount(), n = s.outputCount();
@@ -102,13 +96,20 @@ Session loadSessionFolder(const fs::path& folderOrJson) {
     std::string defaultName = absolute.filename().string();
     if (defaultName.empty())
         defaultName = absolute.parent_path().filename().string();
-    Session s = detail::sessionFromJson(detail::parseJsonText(readText(json), display), display,
-                                        defaultName);
+    Session s = detail::sessionFromJson(
+        readJsonFile(json, kMaxSessionJsonBytes, display), display, defaultName);
     s.folder = folder;
     s.source = folderOrJson;
     const std::vector<std::string> expected = detail::runCsvColumns(s);
-    for (Run& run : s.runs)
-        loadRunData(s, run, expected);
+    // One bad run file does not close the session: the run is marked unusable with its
+    // reason and the others load (validateSession refuses a session with no usable run).
+    for (Run& run : s.runs) {
+        try {
+            loadRunData(s, run, expected);
+        } catch (const InputError& e) {
+            detail::markUnusable(s, run, e.what());
+        }
+    }
     validateSession(s);
     return s;
 }

@@ -1,6 +1,7 @@
 #include "SessionJson.h"
 
 #include "koopman/Error.h"
+#include "koopman/data/SafeInput.h"
 
 #include <cmath>
 #include <set>
@@ -15,6 +16,12 @@ const std::set<std::string> kRunKeys{"name", "file", "role", "split", "gaps"};
 
 std::string typeName(const nlohmann::json& j) {
     return j.type_name();
+}
+
+/// A value as a message quotes it: one line, cut when long.
+std::string shown(const nlohmann::json& j) {
+    return printable(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
+                     kMaxQuotedChars);
 }
 
 ChannelList channelsFromJson(const nlohmann::json& root, const char* key, bool required,
@@ -47,6 +54,12 @@ ChannelList channelsFromJson(const nlohmann::json& root, const char* key, bool r
         }
         if (c.name.empty())
             throw InputError(at + "empty channel name");
+        // A run file's header is split at commas without quoting, and a message must stay
+        // one line: such a name could never match its column.
+        for (const char ch : c.name)
+            if (ch == ',' || ch == '"' || static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
+                throw InputError(at + "channel name '" + printable(c.name) +
+                                 "' holds a comma, a quote or a control character");
         channels.push_back(c);
     }
     return channels;
@@ -62,7 +75,7 @@ std::size_t wholeNumber(const nlohmann::json& v, const std::string& what) {
         if (d >= 0 && std::floor(d) == d && d < 1e15)
             return static_cast<std::size_t>(d);
     }
-    throw InputError(what + " must be a whole number >= 0, got " + v.dump());
+    throw InputError(what + " must be a whole number >= 0, got " + shown(v));
 }
 
 Run runFromJson(const nlohmann::json& e, std::size_t index, const std::string& place) {
@@ -73,7 +86,7 @@ Run runFromJson(const nlohmann::json& e, std::size_t index, const std::string& p
     if (!e.contains("name") || !e.at("name").is_string() || e.at("name").get<std::string>().empty())
         throw InputError(at + "a run needs a non-empty string 'name'");
     run.name = e.at("name").get<std::string>();
-    const std::string runAt = place + "run '" + run.name + "': ";
+    const std::string runAt = place + "run '" + printable(run.name) + "': ";
     if (!e.contains("file") || !e.at("file").is_string() || e.at("file").get<std::string>().empty())
         throw InputError(runAt + "needs a string 'file' (its CSV, relative to the session folder)");
     run.file = e.at("file").get<std::string>();
@@ -87,7 +100,7 @@ Run runFromJson(const nlohmann::json& e, std::size_t index, const std::string& p
     }
     if (hasSplit) {
         if (!role.empty() && role != "split")
-            throw InputError(runAt + "has both 'role' \"" + role +
+            throw InputError(runAt + "has both 'role' \"" + printable(role, kMaxQuotedChars) +
                              "\" and 'split': give one of them");
         run.role = RunRole::Split;
         run.split = wholeNumber(e.at("split"), runAt + "'split'");
@@ -98,7 +111,8 @@ Run runFromJson(const nlohmann::json& e, std::size_t index, const std::string& p
     } else if (role.empty()) {
         throw InputError(runAt + "needs a 'role' (\"train\" or \"test\") or a 'split' index");
     } else {
-        throw InputError(runAt + "unknown role \"" + role + "\" (expected \"train\" or \"test\")");
+        throw InputError(runAt + "unknown role \"" + printable(role, kMaxQuotedChars) +
+                         "\" (expected \"train\" or \"test\")");
     }
 
     if (e.contains("gaps")) {
@@ -129,29 +143,25 @@ nlohmann::ordered_json toOrdered(const nlohmann::json& j) {
 } // namespace
 
 nlohmann::json parseJsonText(const std::string& text, const std::string& displayName) {
-    try {
-        return nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
-        throw InputError(displayName + ": not valid JSON (" + e.what() + ")");
-    }
+    return parseJsonDocument(text, displayName);
 }
 
 Session sessionFromJson(const nlohmann::json& root, const std::string& displayName,
                         const std::string& defaultName) {
-    const std::string place = displayName + ": ";
+    const std::string place = printable(displayName) + ": ";
     if (!root.is_object())
         throw InputError(place + "must hold a JSON object, not " + typeName(root));
     if (root.contains("format") && (!root.at("format").is_string() ||
                                     root.at("format").get<std::string>() != "koopman-session"))
-        throw InputError(place + "field 'format' is " + root.at("format").dump() +
+        throw InputError(place + "field 'format' is " + shown(root.at("format")) +
                          ", expected \"koopman-session\"");
     if (root.contains("version")) {
         const nlohmann::json& v = root.at("version");
         if (!v.is_number_integer() || v.get<long long>() < 1)
             throw InputError(place + "field 'version' must be a whole number >= 1, got " +
-                             v.dump());
+                             shown(v));
         if (v.get<long long>() > 1)
-            throw InputError(place + "session format version " + v.dump() +
+            throw InputError(place + "session format version " + shown(v) +
                              " is newer than this workbench reads (version 1)");
     }
 
@@ -173,7 +183,7 @@ Session sessionFromJson(const nlohmann::json& root, const std::string& displayNa
             throw InputError(place +
                              "field 'sample_period' must be a positive number of seconds, "
                              "got " +
-                             ts.dump());
+                             shown(ts));
         s.samplePeriod = ts.get<double>();
     }
     s.inputs = channelsFromJson(root, "inputs", true, place);

@@ -2,6 +2,7 @@
 #include "NumberText.h"
 #include "RunFiles.h"
 #include "koopman/Error.h"
+#include "koopman/data/SafeInput.h"
 #include "koopman/data/SessionIo.h"
 
 #include <algorithm>
@@ -12,11 +13,13 @@ namespace koopman {
 
 namespace {
 
-/// Validation's own warnings start with this, so that validating again replaces them.
+/// Validation's own warnings start with these, so that validating again replaces them.
 const std::string kSamplingTag = "sampling: ";
+const std::string kUnusableTag = "unusable run: ";
 
 void checkChannels(const Session& s) {
-    const std::string place = s.source.empty() ? "session: " : s.source.generic_string() + ": ";
+    const std::string place =
+        s.source.empty() ? "session: " : printable(s.source.generic_string()) + ": ";
     if (s.outputs.empty())
         throw InputError(place + "the session has no output channel");
     if (s.inputs.empty())
@@ -27,7 +30,7 @@ void checkChannels(const Session& s) {
             if (c.name.empty())
                 throw InputError(place + "a channel has an empty name");
             if (!names.insert(c.name).second)
-                throw InputError(place + "channel name '" + c.name +
+                throw InputError(place + "channel name '" + printable(c.name) +
                                  "' is used twice (or is the time column 't')");
         }
 }
@@ -75,7 +78,8 @@ void checkValues(const Session& s, const Run& run, const std::string& place) {
             for (Index r = 0; r < k; ++r)
                 if (!std::isfinite((*data)(r, c)))
                     throw InputError(place + ", " + samplePlace(run, r) + ", column '" +
-                                     (*channels)[static_cast<std::size_t>(c)].name + "': value " +
+                                     printable((*channels)[static_cast<std::size_t>(c)].name) +
+                                     "': value " +
                                      detail::formatNumber((*data)(r, c)) +
                                      " is not a finite number");
 }
@@ -133,7 +137,7 @@ void warnAboutSampling(Session& s) {
         s.warnings.push_back(
             kSamplingTag + std::to_string(off) + " of " + std::to_string(steps) +
             " steps are more than 25% away from Ts = " + detail::formatNumber(ts) +
-            " s; the worst is in run '" + worstRun->name + "' at sample " +
+            " s; the worst is in run '" + printable(worstRun->name) + "' at sample " +
             std::to_string(worstSample) + " (step " +
             detail::formatNumber(worstRun->t(worstSample) - worstRun->t(worstSample - 1)) + " s)");
 }
@@ -160,7 +164,9 @@ double medianSamplePeriod(const Session& session) {
 void validateSession(Session& session) {
     session.warnings.erase(
         std::remove_if(session.warnings.begin(), session.warnings.end(),
-                       [](const std::string& w) { return w.rfind(kSamplingTag, 0) == 0; }),
+                       [](const std::string& w) {
+                           return w.rfind(kSamplingTag, 0) == 0 || w.rfind(kUnusableTag, 0) == 0;
+                       }),
         session.warnings.end());
     checkChannels(session);
     std::set<std::string> names;
@@ -169,13 +175,38 @@ void validateSession(Session& session) {
         if (run.name.empty())
             throw InputError(place + ": a run has an empty name");
         if (!names.insert(run.name).second)
-            throw InputError(place + ": the run name '" + run.name + "' is used twice");
-        checkShapes(session, run, place);
-        if (run.samples() == 0 && !detail::isIncompleteRecording(run))
-            throw InputError(place + ": no samples");
-        checkValues(session, run, place);
-        checkCuts(run, place);
+            throw InputError(place + ": the run name '" + printable(run.name) + "' is used twice");
     }
+    // A run that breaks §1 is marked unusable (Run::problem) instead of refusing the whole
+    // session: the others still load and fit. Only a session left without a usable run is
+    // refused, with the first run's reason.
+    std::size_t unusable = 0;
+    const Run* firstBad = nullptr;
+    for (Run& run : session.runs) {
+        if (run.usable()) {
+            const std::string place = detail::runPlace(session, run);
+            try {
+                checkShapes(session, run, place);
+                if (run.samples() == 0 && !detail::isIncompleteRecording(run))
+                    throw InputError(place + ": no samples");
+                checkValues(session, run, place);
+                checkCuts(run, place);
+            } catch (const InputError& e) {
+                detail::markUnusable(session, run, e.what());
+            }
+        }
+        if (!run.usable()) {
+            ++unusable;
+            firstBad = firstBad ? firstBad : &run;
+            session.warnings.push_back(kUnusableTag + run.problem);
+        }
+    }
+    if (unusable > 0 && unusable == session.runs.size())
+        throw InputError(firstBad->problem +
+                         (unusable > 1 ? " (and the session's " + std::to_string(unusable - 1) +
+                                             " other run" + (unusable > 2 ? "s are" : " is") +
+                                             " unusable too)"
+                                       : std::string()));
     warnAboutSampling(session);
 }
 

@@ -2,6 +2,8 @@
 
 #include "koopman/models/Blas.h"
 #include "koopman/models/BlasThreads.h"
+#include "koopman/Error.h"
+#include "koopman/data/SafeInput.h"
 
 #include <nlohmann/json.hpp>
 
@@ -58,10 +60,14 @@ double environmentRate() {
 }
 
 double cachedRate(const std::string& cacheFile, const std::string& key) {
-    std::ifstream in(cacheFile);
-    if (!in)
+    // A cache that is missing, not a regular file, too large, too deep or not JSON is just
+    // not used: the rate is measured again.
+    nlohmann::json j;
+    try {
+        j = readJsonFile(cacheFile, std::uintmax_t(1) << 20, cacheFile);
+    } catch (const InputError&) {
         return 0.0;
-    const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+    }
     if (!j.is_object() || j.value("key", std::string()) != key || !j.contains("flops_per_second") ||
         !j["flops_per_second"].is_number())
         return 0.0;

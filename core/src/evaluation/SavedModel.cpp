@@ -1,9 +1,7 @@
 #include "koopman/evaluation/SavedModel.h"
 
 #include "koopman/Error.h"
-
-#include <fstream>
-#include <sstream>
+#include "koopman/data/SafeInput.h"
 
 namespace koopman {
 
@@ -165,21 +163,16 @@ SavedModel loadSavedModel(const nlohmann::json& saved, const PluginLookup& plugi
 }
 
 SavedModel loadSavedModelFile(const std::filesystem::path& file, const PluginLookup& plugins) {
-    std::ifstream in(file);
-    if (!in)
-        throw InputError(file.string() + ": cannot open the saved model");
-    std::stringstream text;
-    text << in.rdbuf();
-    nlohmann::json saved;
-    try {
-        saved = nlohmann::json::parse(text.str());
-    } catch (const nlohmann::json::parse_error& e) {
-        throw InputError(file.string() + ": not valid JSON (" + e.what() + ")");
-    }
+    // Regular file, size and nesting caps, 1e999 named by line and column (SafeInput.h).
+    const nlohmann::json saved = readJsonFile(file, kMaxDocumentBytes, file.string());
+    const std::string place = printable(file.string());
     try {
         return loadSavedModel(saved, plugins);
     } catch (const InputError& e) {
-        throw InputError(file.string() + ": " + e.what());
+        throw InputError(place + ": " + printable(e.what()));
+    } catch (const nlohmann::json::exception& e) {
+        // A field of the wrong type or shape that no check above names.
+        throw InputError(place + ": saved model is malformed (" + printable(e.what()) + ")");
     }
 }
 

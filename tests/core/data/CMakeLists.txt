@@ -16,3 +16,5 @@ kw_add_test(test_data_csv_import SOURCES CsvImportTest.cpp LIBS koopman_data LAB
 kw_add_test(test_data_demo_session SOURCES DemoSessionTest.cpp LIBS koopman_data LABELS core data)
 kw_add_test(test_data_recording_store SOURCES RecordingStoreTest.cpp LIBS koopman_data
             LABELS core data)
+# The readers' guards of docs/hardening.md (issue 12): caps, regular files, symlinks, bad runs.
+kw_add_test(test_data_safe_input SOURCES SafeInputTest.cpp LIBS koopman_data LABELS core data)

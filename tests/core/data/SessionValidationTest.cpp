@@ -132,10 +132,12 @@ private slots:
         QTest::newRow("duplicate channel")
             << R"({"inputs": [{"name": "y"}], "outputs": [{"name": "y"}], "runs": []})"
             << "-" << QStringList{"channel name 'y'", "twice"};
+        // A torn last line without its newline is dropped in any run (SafeInputTest); with
+        // its newline it is an error in a complete run.
         QTest::newRow("torn line in a complete run")
             << runs(
                    R"([{"name": "a", "file": "runs/a.csv", "role": "train", "recording": {"complete": true}}])")
-            << "t,u,y\n0,1,2\n0.1,2,3\n0.2,4" << QStringList{where, "row 4 (sample 2)", "2 fields"};
+            << "t,u,y\n0,1,2\n0.1,2,3\n0.2,4\n" << QStringList{where, "row 4 (sample 2)", "2 fields"};
     }
     void errorsNameThePlace() {
         QFETCH(QString, json);
@@ -170,15 +172,26 @@ private slots:
         second.file = "runs/b.csv";
         second.u = koopman::Matrix::Ones(second.samples(), 2);
         s.runs.push_back(second);
-        const QString m = kwtest::inputErrorOf([&] { koopman::validateSession(s); });
+        // Run 'a' is fine, so the session stays usable and 'b' is marked with its reason.
+        koopman::Session checked = s;
+        koopman::validateSession(checked);
+        const QString m = QString::fromStdString(checked.runs[1].problem);
         QVERIFY2(m.contains("run 'b'") && m.contains("input data are 5 x 2") && m.contains("5 x 1"),
                  qPrintable(m));
+        QVERIFY(checked.runs[0].usable());
         s.runs[1].u = koopman::Matrix::Ones(5, 1);
         s.runs[1].y(3, 0) = std::nan("");
-        const QString n = kwtest::inputErrorOf([&] { koopman::validateSession(s); });
+        checked = s;
+        koopman::validateSession(checked);
+        const QString n = QString::fromStdString(checked.runs[1].problem);
         QVERIFY2(n.contains("run 'b'") && n.contains("row 5 (sample 3)") &&
                      n.contains("column 'y'") && n.contains("not a finite number"),
                  qPrintable(n));
+        // Alone, a bad run refuses the session with its reason.
+        s.runs.erase(s.runs.begin());
+        const QString alone = kwtest::inputErrorOf([&] { koopman::validateSession(s); });
+        QVERIFY2(alone.contains("run 'b'") && alone.contains("not a finite number"),
+                 qPrintable(alone));
     }
 
     void medianFarFromNominalIsAWarning() {

@@ -28,8 +28,14 @@ struct Run {
     Matrix y;     ///< K x n
     Matrix aux;   ///< K x a (may have 0 columns)
     nlohmann::json extra = nlohmann::json::object();
+    /// Why the run can not be used (its file is missing, unreadable or breaks METHOD.md §1),
+    /// one printable line naming the file and place; empty for a usable run. An unusable run
+    /// keeps its name, file, role and extra (a save writes them back) but holds no samples,
+    /// so no part, fit or prediction uses it. Set by loading and validateSession, not saved.
+    std::string problem;
 
     [[nodiscard]] Index samples() const { return t.size(); }
+    [[nodiscard]] bool usable() const { return problem.empty(); }
 };
 
 } // namespace koopman

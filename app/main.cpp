@@ -16,6 +16,7 @@
 #include <functional>
 
 int main(int argc, char** argv) {
+    kw::quietPluginLoaderLogging();
     // --help must work without a display: answer it before a QApplication needs a platform.
     for (int i = 1; i < argc; ++i)
         if (qstrcmp(argv[i], "--help") == 0 || qstrcmp(argv[i], "-h") == 0)

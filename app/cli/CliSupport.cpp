@@ -1,6 +1,7 @@
 #include "cli/CliSupport.h"
 
 #include "koopman/Error.h"
+#include "koopman/data/SafeInput.h"
 #include "koopman/data/SessionIo.h"
 
 #include <QDir>
@@ -62,6 +63,8 @@ std::unique_ptr<kw::PluginRegistry> makeRegistry(const QStringList& dirs) {
         absolute << QDir(d).absolutePath();
     auto registry = std::make_unique<kw::PluginRegistry>(absolute);
     registry->load();
+    for (const QString& w : registry->warnings())
+        printError(QStringLiteral("warning: ") + w);
     return registry;
 }
 
@@ -188,12 +191,13 @@ QStringList listOption(const QCommandLineParser& parser, const QString& name) {
 }
 
 void printJson(const nlohmann::json& document) {
-    std::cout << document.dump(2) << '\n';
+    // A name read from a file need not be UTF-8: replaced, never an exception mid-output.
+    std::cout << document.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
     std::cout.flush();
 }
 
 void printError(const QString& line) {
-    std::fprintf(stderr, "%s\n", qPrintable(line));
+    std::fprintf(stderr, "%s\n", koopman::printable(line.toStdString()).c_str());
     std::fflush(stderr);
 }
 

@@ -29,6 +29,10 @@ int runPluginsCommand(const QStringList& arguments) {
         for (const kw::PluginLoadError& err : registry->errors())
             skipped.push_back({{"path", err.path.toStdString()}, {"reason", err.reason.toStdString()}});
         doc["skipped"] = skipped;
+        nlohmann::json warnings = nlohmann::json::array();
+        for (const QString& w : registry->warnings())
+            warnings.push_back(w.toStdString());
+        doc["warnings"] = warnings;
         nlohmann::json path = nlohmann::json::array();
         for (const QString& d : registry->searchPath())
             path.push_back(d.toStdString());

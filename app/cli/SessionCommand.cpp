@@ -4,6 +4,7 @@
 #include "cli/Commands.h"
 
 #include "koopman/data/Part.h"
+#include "koopman/data/SafeInput.h"
 #include "koopman/data/SessionIo.h"
 
 #include <cstdio>
@@ -31,7 +32,8 @@ nlohmann::json channelsJson(const koopman::ChannelList& list) {
 void printChannels(const char* title, const koopman::ChannelList& list) {
     std::printf("%-8s", title);
     for (const auto& c : list)
-        std::printf(" %s [%s]", c.name.c_str(), c.unit.empty() ? "-" : c.unit.c_str());
+        std::printf(" %s [%s]", koopman::printable(c.name).c_str(),
+                    c.unit.empty() ? "-" : koopman::printable(c.unit).c_str());
     std::printf("%s\n", list.empty() ? " (none)" : "");
 }
 
@@ -55,7 +57,12 @@ int runSessionCommand(const QStringList& arguments) {
     if (parser.isSet(QStringLiteral("json"))) {
         nlohmann::json runs = nlohmann::json::array();
         for (const auto& r : session.runs) {
-            nlohmann::json e{{"name", r.name}, {"role", roleName(r)}, {"samples", r.samples()}};
+            nlohmann::json e{{"name", r.name},
+                             {"role", roleName(r)},
+                             {"samples", r.samples()},
+                             {"usable", r.usable()},
+                             {"problem", r.usable() ? nlohmann::json(nullptr)
+                                                    : nlohmann::json(r.problem)}};
             if (r.role == koopman::RunRole::Split)
                 e["split"] = r.split;
             if (!r.gaps.empty())
@@ -82,7 +89,8 @@ int runSessionCommand(const QStringList& arguments) {
                    {"warnings", session.warnings}});
         return 0;
     }
-    std::printf("Session  %s  (%s)\n", session.name.c_str(), qPrintable(path));
+    std::printf("Session  %s  (%s)\n", koopman::printable(session.name).c_str(),
+                koopman::printable(path.toStdString()).c_str());
     std::printf("Ts       %.6g s nominal, %.6g s median\n", session.samplePeriod,
                 koopman::medianSamplePeriod(session));
     printChannels("Inputs", session.inputs);
@@ -91,12 +99,14 @@ int runSessionCommand(const QStringList& arguments) {
     std::printf("Runs     %zu (%zu training parts, %zu test parts)\n", session.runs.size(),
                 train.size(), test.size());
     for (const auto& r : session.runs) {
-        std::printf("  %-16s %-6s %7lld samples", r.name.c_str(), roleName(r),
-                    static_cast<long long>(r.samples()));
+        std::printf("  %-16s %-6s %7lld samples", koopman::printable(r.name).c_str(),
+                    roleName(r), static_cast<long long>(r.samples()));
         if (r.role == koopman::RunRole::Split)
             std::printf("  split at %zu", r.split);
         if (!r.gaps.empty())
             std::printf("  %zu gap(s)", r.gaps.size());
+        if (!r.usable())
+            std::printf("  UNUSABLE: %s", r.problem.c_str());
         std::printf("\n");
     }
     std::printf("Plugins  bases: %s\n         models: %s\n", registry->knownIds("basis").c_str(),

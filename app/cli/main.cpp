@@ -2,6 +2,8 @@
 #include "cli/CliSupport.h"
 #include "cli/Commands.h"
 #include "koopman/BuildInfo.h"
+#include "registry/PluginRegistry.h"
+#include "koopman/data/SafeInput.h"
 
 #include <QApplication>
 #include <QCoreApplication>
@@ -49,6 +51,7 @@ void printUsage(FILE* to) {
 } // namespace
 
 int main(int argc, char** argv) {
+    kw::quietPluginLoaderLogging();
     if (argc < 2) {
         printUsage(stderr);
         return 2;
@@ -68,7 +71,7 @@ int main(int argc, char** argv) {
             command = &c;
     if (!command) {
         std::fprintf(stderr, "koopman-cli: unknown command '%s' (see koopman-cli --help)\n",
-                     name.constData());
+                     koopman::printable(name.toStdString(), koopman::kMaxQuotedChars).c_str());
         return 2;
     }
     // Figures need widgets, and a display is never required: force the offscreen platform
@@ -93,10 +96,13 @@ int main(int argc, char** argv) {
     try {
         return command->run(QCoreApplication::arguments());
     } catch (const kwcli::CliError& e) {
-        std::fprintf(stderr, "koopman-cli %s: %s\n", command->name, e.what());
+        // One line, whatever names the message quotes (koopman::printable).
+        std::fprintf(stderr, "koopman-cli %s: %s\n", command->name,
+                     koopman::printable(e.what()).c_str());
         return 2;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "koopman-cli %s: %s\n", command->name, e.what());
+        std::fprintf(stderr, "koopman-cli %s: %s\n", command->name,
+                     koopman::printable(e.what()).c_str());
         return 1;
     }
 }

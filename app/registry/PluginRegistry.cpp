@@ -1,6 +1,7 @@
 #include "registry/PluginRegistry.h"
 
 #include "koopman/Error.h"
+#include "koopman/data/SafeInput.h"
 #include "koopman/plugin/BasisPlugin.h"
 #include "koopman/plugin/ModelPlugin.h"
 
@@ -9,14 +10,19 @@
 #include <QFileInfo>
 #include <QJsonDocument>
 #include <QLibrary>
+#include <QLoggingCategory>
 #include <QPluginLoader>
 
 namespace kw {
 
 namespace {
 
-nlohmann::json toNlohmann(const QJsonObject& object) {
-    return nlohmann::json::parse(QJsonDocument(object).toJson(QJsonDocument::Compact).toStdString());
+/// A plugin's metadata under the same depth and number caps as every JSON the workbench
+/// reads (docs/hardening.md); an InputError names the plugin file.
+nlohmann::json toNlohmann(const QJsonObject& object, const QString& path) {
+    return koopman::parseJsonDocument(
+        QJsonDocument(object).toJson(QJsonDocument::Compact).toStdString(),
+        path.toStdString() + " (metadata)");
 }
 
 QString binaryDir() {
@@ -27,6 +33,12 @@ QString binaryDir() {
 }
 
 } // namespace
+
+void quietPluginLoaderLogging() {
+    qunsetenv("QT_DEBUG_PLUGINS");
+    QLoggingCategory::setFilterRules(QStringLiteral("qt.core.plugin.*.debug=false\n"
+                                                    "qt.core.library.debug=false"));
+}
 
 PluginRegistry::PluginRegistry(QStringList extraDirs) : extraDirs_(std::move(extraDirs)) {}
 
@@ -54,28 +66,41 @@ void PluginRegistry::load() {
     if (loaded_)
         return;
     loaded_ = true;
-    for (const QString& dir : searchPath()) {
-        if (QDir::isRelativePath(dir)) {
-            reject(dir, QStringLiteral("relative plugin folder ignored (the working directory "
-                                       "is never searched)"));
-            continue;
-        }
-        const QDir folder(dir);
-        if (!folder.exists())
-            continue;
-        const QFileInfoList files =
-            folder.entryInfoList(QDir::Files | QDir::NoDotAndDotDot, QDir::Name);
-        for (const QFileInfo& file : files)
-            if (QLibrary::isLibrary(file.fileName()))
-                loadFile(file.absoluteFilePath());
+    const QStringList builtIns{
+        QDir::cleanPath(QStringLiteral(KW_BUILD_PLUGIN_DIR)),
+        QDir::cleanPath(QDir(binaryDir() + QStringLiteral("/../") +
+                             QStringLiteral(KW_INSTALL_PLUGIN_SUBDIR))
+                            .absolutePath())};
+    const QStringList dirs = searchPath();
+    // Built-ins first, so that no folder of the user's can take their ids.
+    for (const QString& dir : dirs)
+        if (builtIns.contains(QDir::cleanPath(dir)))
+            loadFolder(dir, true);
+    for (const QString& dir : dirs)
+        if (!builtIns.contains(QDir::cleanPath(dir)))
+            loadFolder(dir, false);
+}
+
+void PluginRegistry::loadFolder(const QString& dir, bool builtIn) {
+    if (QDir::isRelativePath(dir)) {
+        reject(dir, QStringLiteral("relative plugin folder ignored (the working directory "
+                                   "is never searched)"));
+        return;
     }
+    const QDir folder(dir);
+    if (!folder.exists())
+        return;
+    const QFileInfoList files = folder.entryInfoList(QDir::Files | QDir::NoDotAndDotDot, QDir::Name);
+    for (const QFileInfo& file : files)
+        if (QLibrary::isLibrary(file.fileName()))
+            loadFile(file.absoluteFilePath(), builtIn);
 }
 
 void PluginRegistry::reject(const QString& path, const QString& reason) {
     errors_.push_back({path, reason});
 }
 
-void PluginRegistry::loadFile(const QString& path) {
+void PluginRegistry::loadFile(const QString& path, bool builtIn) {
     auto loader = std::make_unique<QPluginLoader>(path);
     // Metadata first: nothing of a plugin runs before its IID and API version are vetted.
     const QJsonObject raw = loader->metaData();
@@ -96,7 +121,7 @@ void PluginRegistry::loadFile(const QString& path) {
     koopman::PluginMetadata meta;
     try {
         meta = koopman::PluginMetadata::fromJson(
-            toNlohmann(raw.value(QStringLiteral("MetaData")).toObject()));
+            toNlohmann(raw.value(QStringLiteral("MetaData")).toObject(), path));
     } catch (const koopman::InputError& e) {
         reject(path, QString::fromStdString(e.what()));
         return;
@@ -115,6 +140,19 @@ void PluginRegistry::loadFile(const QString& path) {
     }
     auto& table = isBasis ? bases_ : models_;
     if (const auto it = table.find(meta.id); it != table.end()) {
+        if (it->second.builtIn && !builtIn) {
+            const QString line =
+                QStringLiteral("plugin %1 has the %2 id '%3' of the built-in %4; the built-in "
+                               "is used and %1 is skipped")
+                    .arg(path, QString::fromStdString(meta.kind),
+                         QString::fromStdString(meta.id), it->second.path);
+            warnings_ << line;
+            reject(path, QStringLiteral("%1 id '%2' is a built-in's (%3); a built-in is never "
+                                        "replaced")
+                             .arg(QString::fromStdString(meta.kind),
+                                  QString::fromStdString(meta.id), it->second.path));
+            return;
+        }
         reject(path, QStringLiteral("duplicate %1 id '%2' (already loaded from %3)")
                          .arg(QString::fromStdString(meta.kind), QString::fromStdString(meta.id),
                               it->second.path));
@@ -127,7 +165,7 @@ void PluginRegistry::loadFile(const QString& path) {
     }
     // The Qt interface is vetted here and only here; what the entry keeps is its plain
     // factory base.
-    PluginEntry entry{meta, path, nullptr, nullptr};
+    PluginEntry entry{meta, path, builtIn, nullptr, nullptr};
     if (isBasis)
         entry.basis = qobject_cast<koopman::BasisPlugin*>(instance);
     else

@@ -30,6 +30,7 @@ struct PluginLoadError {
 struct PluginEntry {
     koopman::PluginMetadata metadata;
     QString path;
+    bool builtIn = false; ///< from the build tree's or the install folder's plugins
     const koopman::BasisFactory* basis = nullptr; ///< set for kind "basis"
     const koopman::ModelFactory* model = nullptr; ///< set for kind "model"
 };
@@ -41,6 +42,10 @@ struct PluginEntry {
 /// KOOPMAN_PLUGIN_PATH, the build tree's plugins/ folder, and the install folder next to the
 /// binary (`<bin>/../lib/koopman-workbench/plugins`). Never the working directory: a
 /// relative entry is resolved against nothing and skipped.
+///
+/// A built-in (a plugin of the last two folders) is never replaced: the built-in folders are
+/// loaded first, and a plugin elsewhere with a built-in's id is skipped, with a warning
+/// naming both files (warnings(); the CLI prints it on stderr, `plugins` lists it).
 class PluginRegistry {
 public:
     explicit PluginRegistry(QStringList extraDirs = {});
@@ -57,6 +62,8 @@ public:
     /// Loaded plugins of one kind ("basis" or "model"), sorted by id.
     [[nodiscard]] std::vector<const PluginEntry*> entries(const std::string& kind) const;
     [[nodiscard]] const std::vector<PluginLoadError>& errors() const { return errors_; }
+    /// One line per plugin that tried to take a built-in's id (docs/hardening.md).
+    [[nodiscard]] const QStringList& warnings() const { return warnings_; }
     /// The folders searched, in order (existing or not).
     [[nodiscard]] QStringList searchPath() const;
     /// A lookup for runFit/Sweep that stays valid as long as this registry lives.
@@ -65,7 +72,8 @@ public:
     [[nodiscard]] std::string knownIds(const std::string& kind) const;
 
 private:
-    void loadFile(const QString& path);
+    void loadFile(const QString& path, bool builtIn);
+    void loadFolder(const QString& dir, bool builtIn);
     void reject(const QString& path, const QString& reason);
 
     QStringList extraDirs_;
@@ -74,6 +82,13 @@ private:
     std::map<std::string, PluginEntry> bases_;
     std::map<std::string, PluginEntry> models_;
     std::vector<PluginLoadError> errors_;
+    QStringList warnings_;
 };
+
+/// Keeps Qt's plugin loader quiet: QT_DEBUG_PLUGINS (set in the environment for another Qt
+/// program) turns on its `qt.core.plugin.loader` debug lines, which would then follow every
+/// command's output on stderr and break the one-line error rule. Call first thing in main,
+/// before any Qt object exists. An explicit QT_LOGGING_RULES still wins (Qt reads it last).
+void quietPluginLoaderLogging();
 
 } // namespace kw

@@ -26,7 +26,19 @@ kw_test_plugin(kwtest_f_echo_model EchoModelPlugin.cpp echo_model.json)
 add_library(kwtest_g_not_a_plugin SHARED "${fixtures}/NotAPlugin.cpp")
 set_target_properties(kwtest_g_not_a_plugin PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${KW_TEST_PLUGIN_DIR}")
 
+# A plugin with a built-in's id, in a folder of its own (as in KOOPMAN_PLUGIN_PATH): the
+# built-in must win, with a warning naming both files.
+kw_test_plugin(kwtest_shadow_monomial ConstantBasisPlugin.cpp shadow_monomial.json)
+set_target_properties(kwtest_shadow_monomial PROPERTIES
+                      LIBRARY_OUTPUT_DIRECTORY "${KW_TEST_PLUGIN_DIR}/shadow")
+
 kw_add_test(test_plugin_registry SOURCES PluginRegistryTest.cpp LIBS koopman_registry)
 add_dependencies(test_plugin_registry kwtest_a_constant_basis kwtest_b_constant_basis_duplicate
                  kwtest_c_wrong_api kwtest_c_api_one kwtest_d_missing_symbol kwtest_e_wrong_iid kwtest_f_echo_model
-                 kwtest_g_not_a_plugin)
+                 kwtest_g_not_a_plugin kwtest_shadow_monomial)
+if(TARGET kw_basis_monomial)
+    add_dependencies(test_plugin_registry kw_basis_monomial)
+endif()
+if(TARGET koopman-cli)
+    add_dependencies(test_plugin_registry koopman-cli)
+endif()

@@ -1,6 +1,7 @@
 // The plugin host: search order, vetting before instantiation, and the reasons it records.
 #include "registry/PluginRegistry.h"
 
+#include "CliRunner.h"
 #include "TestSupport.h"
 
 #include <QtTest>
@@ -83,6 +84,44 @@ private slots:
         const kw::PluginEntry* entry = registry.entry("basis", "test-constant");
         QVERIFY(entry);
         QVERIFY(entry->path.contains("kwtest_a_constant_basis"));
+    }
+
+    void builtInIsNeverReplacedAndTheShadowIsNamed() {
+        // Before, a KOOPMAN_PLUGIN_PATH plugin with a built-in's id silently replaced it.
+        kw::PluginRegistry probe;
+        probe.load();
+        const kw::PluginEntry* builtIn = probe.entry("basis", "monomial");
+        if (!builtIn)
+            QSKIP("the monomial plugin is not built");
+        const QString shadowDir = QStringLiteral(KW_TEST_PLUGIN_DIR "/shadow");
+        qputenv("KOOPMAN_PLUGIN_PATH", shadowDir.toUtf8());
+        kw::PluginRegistry registry;
+        registry.load();
+        qunsetenv("KOOPMAN_PLUGIN_PATH");
+        const kw::PluginEntry* monomial = registry.entry("basis", "monomial");
+        QVERIFY(monomial);
+        QCOMPARE(monomial->path, builtIn->path);
+        QVERIFY(monomial->builtIn);
+        QCOMPARE(registry.warnings().size(), 1);
+        const QString w = registry.warnings().first();
+        QVERIFY2(w.contains("kwtest_shadow_monomial") && w.contains(builtIn->path) &&
+                     w.contains("'monomial'") && w.contains("built-in is used"),
+                 qPrintable(w));
+        QVERIFY(reasonFor(registry, "kwtest_shadow_monomial").contains("never replaced"));
+
+        // The CLI prints the warning once on stderr and `plugins` lists the skipped file.
+        if (!QFile::exists(QStringLiteral(KW_BIN_DIR "/koopman-cli")))
+            return;
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert(QStringLiteral("KOOPMAN_PLUGIN_PATH"), shadowDir);
+        const kwtest::CliRun r = kwtest::runKoopmanCli({"plugins"}, 60000, false, env);
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        QCOMPARE(r.errLines().size(), 1);
+        QVERIFY2(r.err.startsWith("warning: plugin ") && r.err.contains("kwtest_shadow_monomial"),
+                 qPrintable(r.err));
+        QVERIFY2(r.out.contains("Skipped:") && r.out.contains("kwtest_shadow_monomial") &&
+                     r.out.contains("never replaced"),
+                 qPrintable(r.out));
     }
 };
 

@@ -267,17 +267,22 @@ QString MainWindow::openWorkspace(const QString& path) {
     // In this order: the session gives the setup its shape, the results need the session
     // for their selection, the plots show the restored sweep.
     QString error;
-    if (!state.session.is_null())
-        error = session_->setState(state.session);
-    if (error.isEmpty() && !state.setup.is_null())
-        error = setup_->setState(state.setup);
-    if (error.isEmpty() && !state.results.is_null()) {
-        error = results_->setState(state.results);
-        if (error.isEmpty() && results_->lastSweep())
-            plots_->showSweep(*results_->lastSweep());
+    try {
+        if (!state.session.is_null())
+            error = session_->setState(state.session);
+        if (error.isEmpty() && !state.setup.is_null())
+            error = setup_->setState(state.setup);
+        if (error.isEmpty() && !state.results.is_null()) {
+            error = results_->setState(state.results);
+            if (error.isEmpty() && results_->lastSweep())
+                plots_->showSweep(*results_->lastSweep());
+        }
+        if (error.isEmpty() && !state.plots.is_null())
+            error = plots_->setState(state.plots);
+    } catch (const nlohmann::json::exception& e) {
+        // A part of the right name but the wrong type that no panel's check names.
+        error = tr("malformed workspace (%1)").arg(QString::fromStdString(e.what()));
     }
-    if (error.isEmpty() && !state.plots.is_null())
-        error = plots_->setState(state.plots);
     if (!error.isEmpty())
         return QStringLiteral("%1: %2").arg(path, error);
     showStatus(tr("Workspace %1 open").arg(QFileInfo(path).fileName()));

@@ -1,10 +1,10 @@
 #include "gui/Workspace.h"
 
+#include "koopman/Error.h"
+#include "koopman/data/SafeInput.h"
 #include "koopman/data/SessionIo.h"
 
 #include <QObject>
-
-#include <fstream>
 
 namespace kw::workspace {
 
@@ -30,6 +30,58 @@ WorkspaceState fromVersion1(const nlohmann::json& doc) {
     return s;
 }
 
+/// `path` as messages show it: one line (koopman::printable).
+QString shown(const QString& path) {
+    return QString::fromStdString(koopman::printable(path.toStdString()));
+}
+
+QString readChecked(const QString& path, WorkspaceState& state) {
+    std::string text;
+    nlohmann::json doc;
+    try {
+        // Regular files only (a FIFO would block the GUI), size cap (SafeInput.h).
+        text = koopman::readRegularFile(path.toStdString(), koopman::kMaxDocumentBytes,
+                                        path.toStdString());
+    } catch (const koopman::InputError& e) {
+        return QString::fromStdString(e.what());
+    }
+    try {
+        doc = koopman::parseJsonDocument(text, path.toStdString());
+    } catch (const koopman::InputError& e) {
+        // Nested too deep or a number out of range: say so (with line and column); a plain
+        // syntax error means the file is not a workspace at all.
+        const std::string why = e.what();
+        if (why.find("not valid JSON") != std::string::npos)
+            return notAWorkspace(shown(path), QObject::tr("it is not JSON"));
+        return QString::fromStdString(why);
+    }
+    if (!doc.is_object() || !doc.contains("format") || !doc["format"].is_string())
+        return notAWorkspace(shown(path), QObject::tr("it has no \"format\" field"));
+    const std::string format = doc["format"].get<std::string>();
+    if (format != "koopman-workspace")
+        return notAWorkspace(shown(path),
+                             QObject::tr("its format is \"%1\"")
+                                 .arg(QString::fromStdString(koopman::printable(format, 80))));
+    if (!doc.contains("version") || !doc["version"].is_number_integer())
+        return QObject::tr("%1: field 'version' must be a whole number").arg(shown(path));
+    const long long version = doc["version"].get<long long>();
+    if (version == 1) {
+        state = fromVersion1(doc);
+        return {};
+    }
+    if (version != kVersion)
+        return QObject::tr(
+                   "%1: field 'version': %2 is not a version this workbench reads (1 or %3)")
+            .arg(shown(path))
+            .arg(version)
+            .arg(kVersion);
+    for (const char* part : {"session", "setup", "results", "plots"})
+        if (!doc.contains(part))
+            return QObject::tr("%1: field '%2' is missing").arg(shown(path), QLatin1String(part));
+    state = WorkspaceState{doc["session"], doc["setup"], doc["results"], doc["plots"]};
+    return {};
+}
+
 } // namespace
 
 QString write(const WorkspaceState& state, const QString& path) {
@@ -45,37 +97,13 @@ QString write(const WorkspaceState& state, const QString& path) {
 }
 
 QString read(const QString& path, WorkspaceState& state) {
-    nlohmann::json doc;
-    {
-        std::ifstream in(path.toStdString());
-        if (!in)
-            return QObject::tr("%1: cannot open").arg(path);
-        doc = nlohmann::json::parse(in, nullptr, false);
+    try {
+        return readChecked(path, state);
+    } catch (const nlohmann::json::exception& e) {
+        // A field of the wrong type that no check of readChecked names (fromVersion1).
+        return QObject::tr("%1: malformed workspace (%2)")
+            .arg(shown(path), QString::fromStdString(koopman::printable(e.what())));
     }
-    if (doc.is_discarded())
-        return notAWorkspace(path, QObject::tr("it is not JSON"));
-    if (!doc.is_object() || !doc.contains("format") || !doc["format"].is_string())
-        return notAWorkspace(path, QObject::tr("it has no \"format\" field"));
-    const std::string format = doc["format"].get<std::string>();
-    if (format != "koopman-workspace")
-        return notAWorkspace(
-            path, QObject::tr("its format is \"%1\"").arg(QString::fromStdString(format)));
-    const int version = doc.value("version", 0);
-    if (version == 1) {
-        state = fromVersion1(doc);
-        return {};
-    }
-    if (version != kVersion)
-        return QObject::tr(
-                   "%1: field 'version': %2 is not a version this workbench reads (1 or %3)")
-            .arg(path)
-            .arg(QString::fromStdString(doc.value("version", nlohmann::json()).dump()))
-            .arg(kVersion);
-    for (const char* part : {"session", "setup", "results", "plots"})
-        if (!doc.contains(part))
-            return QObject::tr("%1: field '%2' is missing").arg(path, QLatin1String(part));
-    state = WorkspaceState{doc["session"], doc["setup"], doc["results"], doc["plots"]};
-    return {};
 }
 
 } // namespace kw::workspace

@@ -15,6 +15,7 @@
 #include "TestSupport.h"
 
 #include <QCheckBox>
+#include <QElapsedTimer>
 #include <QComboBox>
 #include <QHeaderView>
 #include <QSignalSpy>
@@ -26,6 +27,8 @@
 #include <QTemporaryDir>
 #include <QtTest>
 #include <qcustomplot.h>
+
+#include <sys/stat.h>
 
 namespace {
 
@@ -263,6 +266,83 @@ private slots:
         const QString error = other.openWorkspace(path);
         QVERIFY2(error.contains(QStringLiteral("setup.basis_params.degree")), qPrintable(error));
         QVERIFY2(error.contains(QStringLiteral("99")), qPrintable(error));
+    }
+
+    void hostileWorkspacesGiveOneLineAndNeverBlock() {
+        // A FIFO as the workspace, or named by it as the session, blocked the GUI forever.
+        kw::MainWindow window(*registry_);
+        QTemporaryDir dir;
+        const QString fifo = dir.filePath(QStringLiteral("w.kwworkspace"));
+        QVERIFY(::mkfifo(qPrintable(fifo), 0600) == 0);
+        QElapsedTimer clock;
+        clock.start();
+        const QString error = window.openWorkspace(fifo);
+        QVERIFY2(error.contains(fifo) && error.contains(QStringLiteral("FIFO")), qPrintable(error));
+        const QString csvFifo = dir.filePath(QStringLiteral("s.csv"));
+        QVERIFY(::mkfifo(qPrintable(csvFifo), 0600) == 0);
+        const QString named = dir.filePath(QStringLiteral("named.kwworkspace"));
+        QFile file(named);
+        QVERIFY(file.open(QIODevice::WriteOnly));
+        file.write(QByteArray::fromStdString(
+            nlohmann::json{{"format", "koopman-workspace"},
+                           {"version", 2},
+                           {"session", {{"path", csvFifo.toStdString()},
+                                        {"csv_columns", {{"inputs", {"u"}}, {"outputs", {"y"}}}},
+                                        {"runs", nlohmann::json::array()}}},
+                           {"setup", nullptr},
+                           {"results", nullptr},
+                           {"plots", nullptr}}
+                .dump()));
+        file.close();
+        const QString viaSession = window.openWorkspace(named);
+        QVERIFY2(viaSession.contains(csvFifo) && viaSession.contains(QStringLiteral("not a regular file")),
+                 qPrintable(viaSession));
+        QVERIFY(clock.elapsed() < 60000);
+
+        // The committed corpus: one line each, naming the file and the field.
+        const auto bad = [](const char* name) {
+            return QString::fromStdString((kwtest::dataDir() / "bad" / "workspaces" / name).string());
+        };
+        const QString notJson = window.openWorkspace(bad("not-json.kwworkspace"));
+        QVERIFY2(notJson.contains(QStringLiteral("not-json.kwworkspace is not a Koopman workspace")),
+                 qPrintable(notJson));
+        const QString version = window.openWorkspace(bad("version-string.kwworkspace"));
+        QVERIFY2(version.contains(QStringLiteral("version-string.kwworkspace: field 'version' must be a whole number")),
+                 qPrintable(version));
+        const QString types = window.openWorkspace(bad("v1-wrong-types.kwworkspace"));
+        QVERIFY2(types.contains(QStringLiteral("v1-wrong-types.kwworkspace")) && !types.contains('\n'),
+                 qPrintable(types));
+        for (const QString& e : {error, viaSession, notJson, version, types})
+            QVERIFY2(!e.contains('\n'), qPrintable(e));
+    }
+
+    void anUnusableRunIsShownWithItsReason() {
+        QTemporaryDir dir;
+        const std::filesystem::path folder = dir.filePath(QStringLiteral("s")).toStdString();
+        std::filesystem::copy(pendulum().toStdString(), folder,
+                              std::filesystem::copy_options::recursive);
+        QFile json(QString::fromStdString((folder / "session.json").string()));
+        QVERIFY(json.open(QIODevice::ReadOnly));
+        nlohmann::json s = nlohmann::json::parse(json.readAll().toStdString());
+        json.close();
+        s["runs"].push_back({{"name", "late"}, {"file", "runs/late.csv"}, {"role", "test"}});
+        QVERIFY(json.open(QIODevice::WriteOnly | QIODevice::Truncate));
+        json.write(QByteArray::fromStdString(s.dump()));
+        json.close();
+        QFile late(QString::fromStdString((folder / "runs/late.csv").string()));
+        QVERIFY(late.open(QIODevice::WriteOnly));
+        late.write("t,u1,u2,y\n0,0,0,0\n0.05,1,NaN,1\n");
+        late.close();
+        kw::MainWindow window(*registry_);
+        QVERIFY(window.openPath(QString::fromStdString(folder.string())));
+        const auto* table = window.sessionPanel()->findChild<QTableWidget*>(QStringLiteral("runsTable"));
+        QVERIFY(table);
+        QCOMPARE(table->rowCount(), 3);
+        QCOMPARE(table->item(0, 5)->text(), QStringLiteral("ok"));
+        const QString status = table->item(2, 5)->text();
+        QVERIFY2(status.startsWith(QStringLiteral("unusable: ")) &&
+                     status.contains(QStringLiteral("runs/late.csv: run 'late', row 3 (sample 1), column 'u2'")),
+                 qPrintable(status));
     }
 };
 

@@ -1,5 +1,8 @@
 #include "gui/dialogs/CsvImportDialog.h"
 
+#include "koopman/Error.h"
+#include "koopman/data/SafeInput.h"
+
 #include <QComboBox>
 #include <QDialogButtonBox>
 #include <QFile>
@@ -13,12 +16,21 @@ namespace kw {
 
 CsvImportDialog::CsvImportDialog(const QString& csvPath, QWidget* parent) : QDialog(parent) {
     setWindowTitle(tr("Import CSV: choose inputs and outputs"));
+    // A FIFO would block the GUI and /dev/zero feed readLine forever: regular files only,
+    // and the header line read up to 1 MiB (docs/hardening.md).
+    try {
+        koopman::requireRegularFile(csvPath.toStdString(), koopman::kMaxRunFileBytes,
+                                    csvPath.toStdString());
+    } catch (const koopman::InputError& e) {
+        error_ = QString::fromStdString(e.what());
+        return;
+    }
     QFile file(csvPath);
     if (!file.open(QIODevice::ReadOnly | QIODevice::Text)) {
         error_ = tr("%1: cannot open (%2)").arg(csvPath, file.errorString());
         return;
     }
-    const QString line = QString::fromUtf8(file.readLine()).trimmed();
+    const QString line = QString::fromUtf8(file.readLine(qint64(1) << 20)).trimmed();
     header_ = line.split(QLatin1Char(','));
     for (QString& h : header_)
         h = h.trimmed();

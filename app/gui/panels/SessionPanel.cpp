@@ -6,6 +6,7 @@
 #include "gui/plots/PlotStyle.h"
 #include "report/FigureSupport.h"
 
+#include <QColor>
 #include <QComboBox>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -47,12 +48,13 @@ QString channelText(const koopman::ChannelList& list) {
 
 SessionPanel::SessionPanel(QWidget* parent)
     : QWidget(parent), summary_(new QLabel(tr("No session open."), this)),
-      runs_(new QTableWidget(0, 5, this)), role_(new QComboBox(this)), split_(new QSpinBox(this)),
+      runs_(new QTableWidget(0, 6, this)), role_(new QComboBox(this)), split_(new QSpinBox(this)),
       plot_(new QCustomPlot(this)) {
     summary_->setWordWrap(true);
     summary_->setObjectName(QStringLiteral("sessionSummary"));
     runs_->setObjectName(QStringLiteral("runsTable"));
-    runs_->setHorizontalHeaderLabels({tr("Run"), tr("Role"), tr("Samples"), tr("Split"), tr("Gaps")});
+    runs_->setHorizontalHeaderLabels(
+        {tr("Run"), tr("Role"), tr("Samples"), tr("Split"), tr("Gaps"), tr("Status")});
     runs_->horizontalHeader()->setStretchLastSection(true);
     runs_->setSelectionBehavior(QAbstractItemView::SelectRows);
     runs_->setSelectionMode(QAbstractItemView::SingleSelection);
@@ -163,9 +165,19 @@ void SessionPanel::refreshTable() {
         const QStringList cells{QString::fromStdString(r.name), roleText(r),
                                 QString::number(r.samples()),
                                 r.role == koopman::RunRole::Split ? QString::number(r.split) : QString(),
-                                QString::number(r.gaps.size())};
-        for (int c = 0; c < cells.size(); ++c)
-            runs_->setItem(i, c, new QTableWidgetItem(cells[c]));
+                                QString::number(r.gaps.size()),
+                                // An unusable run (koopman::Run::problem) says why, in the
+                                // words the CLI prints.
+                                r.usable() ? tr("ok")
+                                           : tr("unusable: %1").arg(QString::fromStdString(r.problem))};
+        for (int c = 0; c < cells.size(); ++c) {
+            auto* item = new QTableWidgetItem(cells[c]);
+            if (!r.usable()) {
+                item->setForeground(QColor(Qt::darkRed));
+                item->setToolTip(QString::fromStdString(r.problem));
+            }
+            runs_->setItem(i, c, item);
+        }
     }
     if (!s.runs.empty())
         runs_->setCurrentCell(0, 0);

@@ -22,8 +22,10 @@ std::vector<std::string> sessionFiles(const koopman::Session& session) {
     };
     if (!session.folder.empty() && std::filesystem::exists(session.folder / "session.json")) {
         out.push_back(absolute(session.folder / "session.json"));
+        // An unusable run's file may be a FIFO or a link out of the session: it is neither
+        // read nor listed (docs/hardening.md).
         for (const auto& run : session.runs)
-            if (!run.file.empty())
+            if (!run.file.empty() && run.usable())
                 out.push_back(absolute(session.folder / run.file));
     } else if (!session.source.empty()) {
         out.push_back(absolute(session.source));
@@ -32,6 +34,10 @@ std::vector<std::string> sessionFiles(const koopman::Session& session) {
 }
 
 std::string sha256OfFile(const std::string& path) {
+    // Regular files only: opening a FIFO would wait for a writer forever.
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+        return {};
     QFile file(QString::fromStdString(path));
     if (!file.open(QIODevice::ReadOnly))
         return {};

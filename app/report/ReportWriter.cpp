@@ -10,12 +10,16 @@
 #include "report/TracePlot.h"
 
 #include "koopman/Error.h"
+#include "koopman/data/SafeInput.h"
 #include "koopman/data/SessionIo.h"
 
 #include <qcustomplot.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
+#include <fcntl.h>
+#include <random>
 #include <sstream>
 #include <system_error>
 
@@ -114,17 +118,121 @@ void writeFigures(ReportFiles& files, const koopman::SweepResult& result,
     }
 }
 
+namespace fs = std::filesystem;
+
+/// A file a report writes (or a leftover of an interrupted one): a folder holding only
+/// these may be replaced by a new report.
+bool isReportFile(const std::string& name) {
+    const auto endsWith = [&](const char* tail) {
+        const std::string t(tail);
+        return name.size() >= t.size() && name.compare(name.size() - t.size(), t.size(), t) == 0;
+    };
+    return name == reportfile::resultsJson || name == reportfile::resultsCsv ||
+           name == reportfile::tablesMd || name == reportfile::tablesTex ||
+           (name.rfind("fig-", 0) == 0 && (endsWith(".png") || endsWith(".pdf"))) ||
+           name.rfind(".", 0) == 0; // the temporaries of writeFileAtomically
+}
+
+/// Checks that `target` is missing, empty or a previous report (so that swapping the new
+/// report in loses nothing of the user's).
+void checkReplaceable(const fs::path& target) {
+    std::error_code ec;
+    if (!fs::exists(target, ec))
+        return;
+    if (!fs::is_directory(target, ec))
+        throw koopman::InputError("report: " + target.string() + " exists and is not a folder");
+    for (const fs::directory_entry& e : fs::directory_iterator(target, ec)) {
+        const std::string name = e.path().filename().string();
+        if (!isReportFile(name) || e.is_directory(ec))
+            throw koopman::InputError(
+                "report: folder " + koopman::printable(target.string()) + " holds '" +
+                koopman::printable(name, koopman::kMaxQuotedChars) +
+                "', which is not a report's; give a new or empty folder, or a previous report's");
+    }
+    if (ec)
+        throw koopman::InputError("report: cannot list folder " + target.string() + ": " +
+                                  ec.message());
+}
+
+/// Puts the finished report `temp` where `target` is, whole: an atomic exchange where the
+/// file system offers one (renameat2 RENAME_EXCHANGE), else a rename aside of the old report.
+void swapIn(const fs::path& temp, const fs::path& target) {
+    std::error_code ec;
+    if (!fs::exists(target, ec)) {
+        fs::rename(temp, target, ec);
+        if (ec)
+            throw koopman::InputError("report: cannot move the report into " + target.string() +
+                                      ": " + ec.message());
+        return;
+    }
+#ifdef RENAME_EXCHANGE
+    if (::renameat2(AT_FDCWD, temp.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) == 0) {
+        fs::remove_all(temp, ec); // now the old report
+        return;
+    }
+#endif
+    const fs::path old = temp.string() + "-old";
+    fs::rename(target, old, ec);
+    if (!ec)
+        fs::rename(temp, target, ec);
+    if (ec) {
+        std::error_code ignored;
+        if (!fs::exists(target, ignored))
+            fs::rename(old, target, ignored);
+        throw koopman::InputError("report: cannot replace " + target.string() + ": " +
+                                  ec.message());
+    }
+    fs::remove_all(old, ec);
+}
+
+ReportFiles writeInto(const koopman::SweepResult& result, const koopman::Session& session,
+                      const ReportOptions& options, const fs::path& folder);
+
 } // namespace
 
 ReportFiles writeReport(const koopman::SweepResult& result, const koopman::Session& session,
                         const ReportOptions& options) {
-    ReportFiles files;
-    files.folder = options.folder;
+    // The report is written into a temporary sibling folder and swapped in whole, so the
+    // folder holds exactly the new report: no figure of an older sweep is left beside it,
+    // and an interrupted run leaves the old report as it was.
+    fs::path target = fs::absolute(options.folder).lexically_normal();
+    if (target.filename().empty())
+        target = target.parent_path();
+    checkReplaceable(target);
     std::error_code error;
-    std::filesystem::create_directories(options.folder, error);
-    if (error || !std::filesystem::is_directory(options.folder))
-        throw koopman::InputError("report: cannot create folder " + options.folder.string() +
+    fs::create_directories(target.parent_path(), error);
+    const fs::path temp =
+        target.parent_path() / ("." + target.filename().string() + ".report-" +
+                                std::to_string(std::random_device{}()));
+    fs::create_directory(temp, error);
+    if (error || !fs::is_directory(temp))
+        throw koopman::InputError("report: cannot create folder " + target.string() +
                                   (error ? ": " + error.message() : std::string()));
+    ReportFiles files;
+    try {
+        files = writeInto(result, session, options, temp);
+        swapIn(temp, target);
+    } catch (...) {
+        std::error_code ignored;
+        fs::remove_all(temp, ignored);
+        throw;
+    }
+    files.folder = target;
+    const std::string from = temp.string();
+    for (fs::path& f : files.files) {
+        const std::string p = f.string();
+        if (p.rfind(from, 0) == 0)
+            f = target.string() + p.substr(from.size());
+    }
+    return files;
+}
+
+namespace {
+
+ReportFiles writeInto(const koopman::SweepResult& result, const koopman::Session& session,
+                      const ReportOptions& options, const fs::path& folder) {
+    ReportFiles files;
+    files.folder = folder;
 
     const Provenance provenance = makeProvenance(session, result.request, options.commandLine);
     nlohmann::json json = result.toJson();
@@ -138,5 +246,7 @@ ReportFiles writeReport(const koopman::SweepResult& result, const koopman::Sessi
         writeFigures(files, result, session, options);
     return files;
 }
+
+} // namespace
 
 } // namespace kw

@@ -6,6 +6,7 @@
 #include "report/ReportWriter.h"
 #include "report/SweepTables.h"
 
+#include "koopman/Error.h"
 #include "koopman/data/SessionIo.h"
 #include "koopman/evaluation/Sweep.h"
 #include "registry/PluginRegistry.h"
@@ -15,6 +16,7 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include <algorithm>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -172,6 +174,52 @@ private slots:
             QCOMPARE(f["sha256"].get<std::string>(),
                      QCryptographicHash::hash(in.readAll(), QCryptographicHash::Sha256).toHex().toStdString());
         }
+    }
+
+    void aNewReportReplacesTheOldOneWhole() {
+        // Before, the old sweep's figures stayed beside the new results.
+        namespace fs = std::filesystem;
+        const fs::path folder = fs::path(dir_.path().toStdString()) / "again";
+        kw::ReportOptions options;
+        options.folder = folder;
+        options.figures = false;
+        (void)kw::writeReport(result_, session_, options);
+        {
+            std::ofstream stale(folder / "fig-traces-old-model.png");
+            stale << "an older sweep's figure";
+        }
+        const kw::ReportFiles again = kw::writeReport(result_, session_, options);
+        QCOMPARE(again.folder, folder);
+        std::vector<std::string> names;
+        for (const auto& e : fs::directory_iterator(folder))
+            names.push_back(e.path().filename().string());
+        std::sort(names.begin(), names.end());
+        QCOMPARE(names, (std::vector<std::string>{"results.csv", "results.json", "tables.md",
+                                                  "tables.tex"}));
+        for (const auto& f : again.files)
+            QVERIFY2(fs::exists(f) && f.parent_path() == folder, f.c_str());
+        // No temporary is left beside it.
+        for (const auto& e : fs::directory_iterator(folder.parent_path()))
+            QVERIFY2(e.path().filename().string().find(".report-") == std::string::npos,
+                     e.path().c_str());
+
+        // A folder holding anything else is never swapped away.
+        const fs::path mine = fs::path(dir_.path().toStdString()) / "mine";
+        fs::create_directories(mine);
+        {
+            std::ofstream notes(mine / "notes.txt");
+            notes << "mine";
+        }
+        options.folder = mine;
+        QString error;
+        try {
+            (void)kw::writeReport(result_, session_, options);
+        } catch (const koopman::InputError& e) {
+            error = QString::fromStdString(e.what());
+        }
+        QVERIFY2(error.contains("holds 'notes.txt', which is not a report's"), qPrintable(error));
+        QVERIFY(fs::exists(mine / "notes.txt"));
+        QVERIFY(!fs::exists(mine / "results.json"));
     }
 };
 

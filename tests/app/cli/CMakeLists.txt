@@ -35,3 +35,16 @@ foreach(plugin kw_basis_monomial kw_model_linear kw_model_nonlinear kw_model_ssm
         add_dependencies(test_analyze_cli ${plugin})
     endif()
 endforeach()
+
+# The bad-input corpus of issue 12 (tests/data/bad/ plus generated cases): one stderr line
+# naming the file, non-zero exit, no signal, no hang (docs/hardening.md).
+kw_add_test(test_bad_input_corpus SOURCES BadInputCorpusTest.cpp
+            LIBS koopman_data PkgConfig::MATIO LABELS app cli)
+if(TARGET koopman-cli)
+    add_dependencies(test_bad_input_corpus koopman-cli)
+endif()
+foreach(plugin kw_basis_monomial kw_basis_gaussian kw_model_linear)
+    if(TARGET ${plugin})
+        add_dependencies(test_bad_input_corpus ${plugin})
+    endif()
+endforeach()

@@ -114,7 +114,7 @@ void prescanJson(const std::string& text, const std::string& display) {
                                  "than " + std::to_string(kMaxJsonDepth) +
                                  " levels; refused (docs/hardening.md)");
         } else if (c == ']' || c == '}') {
-            --depth;
+            depth -= 1;
         } else if (c == '-' || (c >= '0' && c <= '9')) {
             std::size_t end = i + 1;
             bool exponent = false;

@@ -4,6 +4,7 @@
 
 #include <QThread>
 
+#include "koopman/evaluation/FitStatusOf.h"
 #include "koopman/models/FitProgress.h"
 
 #include <algorithm>
@@ -17,7 +18,10 @@ JobRunner::JobRunner(const PluginRegistry& registry, int sweepThreads, QObject* 
       slot_(this) {
     qRegisterMetaType<std::shared_ptr<const koopman::FitOutcome>>();
     qRegisterMetaType<std::shared_ptr<const koopman::SweepResult>>();
-    connect(&slot_, &JobSlot::finished, this, &JobRunner::idle);
+    connect(&slot_, &JobSlot::finished, this, [this] {
+        stopping_ = false;
+        emit idle();
+    });
 }
 
 JobRunner::~JobRunner() = default; // the slot cancels and waits for its workers
@@ -28,6 +32,14 @@ JobSlot::Failure JobRunner::reportFailure() {
 
 void JobRunner::cancel() {
     const quint64 g = slot_.generation();
+    if (sweep_ && slot_.isBusy()) {
+        // The cells a sweep already finished are work done: stop it, keep them.
+        if (stopping_ || !slot_.stop())
+            return;
+        stopping_ = true;
+        emit cancelled(g);
+        return; // sweepFinished (cancelled) and idle follow
+    }
     if (!slot_.cancel())
         return;
     emit cancelled(g);
@@ -65,6 +77,9 @@ quint64 JobRunner::startFit(std::shared_ptr<const koopman::Session> session,
             return [this, g = job.generation, outcome]() { emit fitFinished(g, outcome); };
         },
         reportFailure());
+    kind_ = tr("fit");
+    sweep_ = false;
+    stopping_ = false;
     emit started(g, tr("fit"));
     return g;
 }
@@ -83,11 +98,26 @@ quint64 JobRunner::startSweep(std::shared_ptr<const koopman::Session> session,
                     emit progress(g, done, total, text);
                 });
             };
-            auto result = std::make_shared<const koopman::SweepResult>(
-                koopman::runSweep(*session, request, lookup, onProgress, job.cancel));
+            koopman::SweepResult swept =
+                koopman::runSweep(*session, request, lookup, onProgress, job.cancel);
+            if (swept.cancelled) {
+                // A cell the stop interrupted ran but did not finish: only finished cells
+                // are results.
+                auto& cells = swept.cells;
+                cells.erase(std::remove_if(cells.begin(), cells.end(),
+                                           [](const koopman::SweepCell& c) {
+                                               return c.outcome.status == koopman::FitStatus::Failed &&
+                                                      c.outcome.reason == koopman::kCancelledReason;
+                                           }),
+                            cells.end());
+            }
+            auto result = std::make_shared<const koopman::SweepResult>(std::move(swept));
             return [this, g = job.generation, result]() { emit sweepFinished(g, result); };
         },
         reportFailure());
+    kind_ = tr("sweep");
+    sweep_ = true;
+    stopping_ = false;
     emit started(g, tr("sweep"));
     return g;
 }

@@ -36,9 +36,15 @@ public:
     /// Starts a sweep; request.jobs is set to the runner's thread count when 0.
     quint64 startSweep(std::shared_ptr<const koopman::Session> session,
                        koopman::SweepRequest request);
-    /// Asks the running job to stop; its outcome (if any) is dropped.
+    /// Asks the running job to stop. A fit's outcome is dropped (the slot is idle at once); a
+    /// sweep stops after its running cells and still delivers the cells it finished
+    /// (sweepFinished with SweepResult::cancelled set, then idle).
     void cancel();
     [[nodiscard]] bool isBusy() const { return slot_.isBusy(); }
+    /// True between cancel() of a sweep and the delivery of its finished cells.
+    [[nodiscard]] bool isStopping() const { return stopping_; }
+    /// "fit" or "sweep" (translated) while busy, else "".
+    [[nodiscard]] QString busyWith() const { return slot_.isBusy() ? kind_ : QString(); }
     [[nodiscard]] quint64 generation() const { return slot_.generation(); }
     [[nodiscard]] int sweepThreads() const { return sweepThreads_; }
     /// Blocks until every job started so far (cancelled ones too) has returned (tests).
@@ -63,6 +69,9 @@ private:
     const PluginRegistry& registry_;
     int sweepThreads_;
     JobSlot slot_;
+    QString kind_; ///< what the current job is, in words: "fit" or "sweep"
+    bool sweep_ = false;
+    bool stopping_ = false; ///< a sweep was asked to stop and has not delivered yet
 };
 
 } // namespace kw

@@ -46,9 +46,10 @@ quint64 JobSlot::start(Work work, Failure failure) {
     if (cancel_)
         cancel_->store(true); // the previous job stops at its next check
     cancel_ = std::make_shared<std::atomic<bool>>(false);
+    keep_ = std::make_shared<std::atomic<bool>>(false);
     const quint64 g = ++generation_;
     busy_ = true;
-    pool_.start([this, g, flag = cancel_, work = std::move(work), failure = std::move(failure)]() {
+    pool_.start([this, g, flag = cancel_, keep = keep_, work = std::move(work), failure = std::move(failure)]() {
         const JobContext job{g, flag.get(), this};
         Delivery delivery;
         try {
@@ -65,7 +66,7 @@ quint64 JobSlot::start(Work work, Failure failure) {
                     failure(g, tr("unknown error in a worker thread"));
             };
         }
-        if (flag->load())
+        if (flag->load() && !keep->load())
             return; // cancelled or superseded: nothing it made is wanted
         post(g, [this, g, delivery = std::move(delivery)]() {
             busy_ = false;
@@ -75,6 +76,15 @@ quint64 JobSlot::start(Work work, Failure failure) {
         });
     });
     return g;
+}
+
+bool JobSlot::stop() {
+    if (!busy_ || !cancel_)
+        return false;
+    // The order matters: the worker reads the flag, then keep.
+    keep_->store(true);
+    cancel_->store(true);
+    return true;
 }
 
 bool JobSlot::cancel() {

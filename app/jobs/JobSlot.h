@@ -53,6 +53,10 @@ public:
     /// Cancels the current job (its outcome is dropped) and makes its generation stale.
     /// Returns false when no job was running.
     bool cancel();
+    /// Asks the current job to stop (its cancel flag is set) but still delivers what it
+    /// returns: a sweep stopped this way hands back the cells it finished. The slot stays
+    /// busy until that delivery. Returns false when no job was running.
+    bool stop();
     [[nodiscard]] bool isBusy() const { return busy_; }
     /// The current job's generation (stale after cancel()).
     [[nodiscard]] quint64 generation() const { return generation_; }
@@ -71,6 +75,7 @@ private:
     quint64 generation_ = 0;
     bool busy_ = false;
     std::shared_ptr<std::atomic<bool>> cancel_;
+    std::shared_ptr<std::atomic<bool>> keep_; ///< set by stop(): deliver despite the flag
 };
 
 } // namespace kw

@@ -225,7 +225,9 @@ private slots:
         QVERIFY(results->entry(0).improvement && results->entry(0).improvement->test);
     }
 
-    void cancellingASweepDropsItsResult() {
+    void cancellingASweepKeepsOnlyWhatItFinished() {
+        // Cancel stops the sweep after the cells running now; what it finished arrives,
+        // marked cancelled (nothing if no cell was done). SessionSwitchTest checks the rows.
         const auto before = window_->resultsPanel()->lastSweep();
         kw::ModelSetupPanel* setup = window_->modelSetupPanel();
         setup->setSweepBases({QStringLiteral("monomial"), QStringLiteral("hermite"), QStringLiteral("sparse-fourier")});
@@ -236,9 +238,10 @@ private slots:
         QVERIFY(window_->jobRunner()->isBusy());
         window_->cancelJob();
         QCOMPARE(cancelled.count(), 1);
+        QVERIFY(waitForJob());
         QVERIFY(!window_->jobRunner()->isBusy());
-        QTest::qWait(500);
-        QCOMPARE(window_->resultsPanel()->lastSweep(), before); // nothing stale arrived
+        const auto after = window_->resultsPanel()->lastSweep();
+        QVERIFY(after == before || after->cancelled);
     }
 
     void exportsWriteEveryFormat() {

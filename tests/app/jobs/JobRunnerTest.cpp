@@ -1,6 +1,6 @@
 // JobRunner on the real plugins and the conformance pendulum session: fits and sweeps run
 // through the job slot, so a second fit supersedes the first (whose outcome never arrives),
-// a cancelled sweep delivers nothing, and outcomes arrive on the GUI thread; the session is
+// a cancelled sweep delivers the cells it finished, a cancelled fit nothing, and outcomes arrive on the GUI thread; the session is
 // shared with the workers, never copied.
 #include "jobs/JobRunner.h"
 #include "koopman/data/SessionIo.h"
@@ -79,26 +79,55 @@ private slots:
         QCOMPARE(deliveredOn, QThread::currentThread());
     }
 
-    void aCancelledSweepDeliversNothing() {
+    void aCancelledSweepDeliversItsFinishedCells() {
+        // Cancel is "stop here", not "throw it away": the cells already finished arrive,
+        // marked cancelled, and none of them is a cell the stop interrupted.
         kw::JobRunner runner(*registry_, 1);
         QSignalSpy finished(&runner, &kw::JobRunner::sweepFinished);
         QSignalSpy failed(&runner, &kw::JobRunner::failed);
         QSignalSpy cancelled(&runner, &kw::JobRunner::cancelled);
+        QSignalSpy idle(&runner, &kw::JobRunner::idle);
+        QSignalSpy progress(&runner, &kw::JobRunner::progress);
         koopman::SweepRequest request;
-        request.bases = {"monomial"};
+        // The lifted linear model on Fourier degree 4 (6,560 functions) takes seconds: the
+        // cancel lands before the last cells are done.
+        request.bases = {"monomial", "fourier"};
         request.models = {"linear"};
         request.degreeFrom = 1;
-        request.degreeTo = 3;
+        request.degreeTo = 4;
         const quint64 g = runner.startSweep(session_, request);
         QVERIFY(runner.isBusy());
+        QVERIFY(progress.wait(120000)); // at least one cell finished
+        const int total = progress.first().at(2).toInt();
         runner.cancel();
-        QVERIFY(!runner.isBusy());
         QCOMPARE(cancelled.count(), 1);
         QCOMPARE(cancelled.first().at(0).toULongLong(), g);
+        QVERIFY(runner.isStopping());
+        QVERIFY(idle.wait(120000));
+        QVERIFY(!runner.isBusy());
+        QCOMPARE(failed.count(), 0);
+        QCOMPARE(finished.count(), 1);
+        const auto result =
+            finished.first().at(1).value<std::shared_ptr<const koopman::SweepResult>>();
+        QVERIFY(result);
+        QVERIFY(result->cancelled);
+        QVERIFY(!result->cells.empty());
+        QVERIFY(int(result->cells.size()) < total);
+        for (const koopman::SweepCell& c : result->cells)
+            QVERIFY2(c.outcome.reason != "cancelled", c.label().c_str());
+    }
+
+    void cancellingAFitDropsIt() {
+        kw::JobRunner runner(*registry_, 1);
+        QSignalSpy finished(&runner, &kw::JobRunner::fitFinished);
+        QSignalSpy idle(&runner, &kw::JobRunner::idle);
+        runner.startFit(session_, linearFit(0.0));
+        runner.cancel();
+        QVERIFY(!runner.isBusy());
+        QCOMPARE(idle.count(), 1);
         runner.waitForDone();
         flushDeliveries();
         QCOMPARE(finished.count(), 0);
-        QCOMPARE(failed.count(), 0);
     }
 
     void theSessionIsSharedNotCopied() {

@@ -123,6 +123,28 @@ private slots:
         QVERIFY(!slot.cancel()); // nothing left to cancel
     }
 
+    void stopDeliversWhatTheJobReturned() {
+        // stop(): the job sees its flag, and what it returns after still arrives.
+        kw::JobSlot slot;
+        std::atomic<bool> running{false};
+        QString delivered;
+        QSignalSpy finished(&slot, &kw::JobSlot::finished);
+        const quint64 g = slot.start([&](const kw::JobContext& job) -> kw::JobSlot::Delivery {
+            running = true;
+            while (!job.cancelled())
+                QThread::yieldCurrentThread();
+            return [&delivered] { delivered = QStringLiteral("partial"); };
+        });
+        QTRY_VERIFY_WITH_TIMEOUT(running, 30000);
+        QVERIFY(slot.stop());
+        QVERIFY(slot.isBusy()); // until the partial result is in
+        QCOMPARE(slot.generation(), g);
+        QVERIFY(finished.wait(30000));
+        QCOMPARE(delivered, QStringLiteral("partial"));
+        QVERIFY(!slot.isBusy());
+        QVERIFY(!slot.stop());
+    }
+
     void aThrowingJobReportsItsMessage() {
         kw::JobSlot slot;
         QString message;

@@ -1,17 +1,19 @@
 #include "gui/ResultsExport.h"
 
+#include "gui/panels/ResultsPanel.h"
+
 #include "koopman/data/SessionIo.h"
 #include "report/Table.h"
 
 #include <QFileInfo>
-#include <QStandardItemModel>
+#include <QAbstractItemModel>
 #include <nlohmann/json.hpp>
 
 namespace kw {
 
 namespace {
 
-Table toTable(const QStandardItemModel& model) {
+Table toTable(const QAbstractItemModel& model) {
     Table t;
     t.id = "Results";
     t.caption = "Every fit of the workbench session";
@@ -20,7 +22,7 @@ Table toTable(const QStandardItemModel& model) {
     for (int r = 0; r < model.rowCount(); ++r) {
         std::vector<std::string> row;
         for (int c = 0; c < model.columnCount(); ++c)
-            row.push_back(model.item(r, c) ? model.item(r, c)->text().toStdString() : "");
+            row.push_back(model.data(model.index(r, c)).toString().toStdString());
         t.rows.push_back(row);
     }
     return t;
@@ -35,9 +37,30 @@ std::string csvField(const std::string& s) {
     return q + "\"";
 }
 
+// An item's value for JSON: numbers as numbers, a missing number as null, Best as a bool.
+nlohmann::json jsonValue(const QAbstractItemModel& model, int r, int c) {
+    const QVariant v = model.data(model.index(r, c), ResultsPanel::ExportValueRole);
+    if (!v.isValid()) // a model that knows no export values: its text
+        return model.data(model.index(r, c)).toString().toStdString();
+    if (v.isNull())
+        return nullptr;
+    switch (v.typeId()) {
+    case QMetaType::Double:
+    case QMetaType::Float:
+        return v.toDouble();
+    case QMetaType::Int:
+    case QMetaType::LongLong:
+        return v.toLongLong();
+    case QMetaType::Bool:
+        return v.toBool();
+    default:
+        return v.toString().toStdString();
+    }
+}
+
 } // namespace
 
-QString exportResultsTable(const QStandardItemModel& model, const QString& path) {
+QString exportResultsTable(const QAbstractItemModel& model, const QString& path) {
     const Table table = toTable(model);
     const QString suffix = QFileInfo(path).suffix().toLower();
     std::string text;
@@ -56,10 +79,10 @@ QString exportResultsTable(const QStandardItemModel& model, const QString& path)
         text = toLatex(table);
     } else if (suffix == QLatin1String("json")) {
         nlohmann::json rows = nlohmann::json::array();
-        for (const auto& row : table.rows) {
-            nlohmann::json o;
-            for (std::size_t c = 0; c < row.size(); ++c)
-                o[table.header[c]] = row[c];
+        for (int r = 0; r < model.rowCount(); ++r) {
+            nlohmann::json o = nlohmann::json::object();
+            for (int c = 0; c < model.columnCount(); ++c)
+                o[table.header[std::size_t(c)]] = jsonValue(model, r, c);
             rows.push_back(o);
         }
         text = nlohmann::json{{"results", rows}}.dump(2) + "\n";

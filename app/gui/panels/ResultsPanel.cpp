@@ -19,6 +19,7 @@ namespace {
 QStandardItem* numberItem(const std::optional<double>& v, int precision = 4) {
     auto* item = new QStandardItem(v ? QString::number(*v, 'g', precision) : QStringLiteral("—"));
     item->setData(v ? *v : 1e300, Qt::UserRole);
+    item->setData(v ? QVariant(*v) : QVariant::fromValue(nullptr), ResultsPanel::ExportValueRole);
     item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
     return item;
 }
@@ -26,6 +27,7 @@ QStandardItem* numberItem(const std::optional<double>& v, int precision = 4) {
 QStandardItem* textItem(const QString& s) {
     auto* item = new QStandardItem(s);
     item->setData(s, Qt::UserRole);
+    item->setData(s, ResultsPanel::ExportValueRole);
     return item;
 }
 
@@ -59,7 +61,7 @@ ResultsPanel::ResultsPanel(QWidget* parent)
     model_->setHorizontalHeaderLabels({tr("Basis"), tr("Model"), tr("ρ"), tr("d"), tr("N_h"), tr("N"),
                                        tr("Modeling NRMSE"), tr("Prediction NRMSE"),
                                        tr("Improvement over SSM"), tr("Status"), tr("Best"),
-                                       tr("Time (s)")});
+                                       tr("Time (s)"), tr("Session")});
     proxy_->setSourceModel(model_);
     proxy_->setSortRole(Qt::UserRole);
     view_->setObjectName(QStringLiteral("resultsTable"));
@@ -72,6 +74,9 @@ ResultsPanel::ResultsPanel(QWidget* parent)
     view_->setSelectionMode(QAbstractItemView::SingleSelection);
     view_->setEditTriggers(QAbstractItemView::NoEditTriggers);
     view_->horizontalHeader()->setStretchLastSection(true);
+    // Wide enough for every header from the start ("Prediction NRMSE", not "Prediction
+    // NRMSI"); each new row widens a column to its contents, never below its header.
+    view_->resizeColumnsToContents();
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->addWidget(view_);
@@ -105,11 +110,16 @@ void ResultsPanel::appendRow(const ResultEntry& e) {
         << numberItem(double(o.config.delays)) << numberItem(toDouble(o.dims.basisDim), 12)
         << numberItem(toDouble(o.dims.liftedDim), 12) << scoreItem(o.train, o.status)
         << scoreItem(o.test, o.status) << numberItem(std::nullopt)
-        << textItem(QString::fromLatin1(koopman::toString(o.status)) +
-                    (o.reason.empty() ? QString() : QStringLiteral(": ") + QString::fromStdString(o.reason)))
+        // One word in the column ("refused"); the reason, however long, in the tooltip, so
+        // the column never pushes Best and Time off the screen.
+        << textItem(QString::fromLatin1(koopman::toString(o.status)))
         << textItem(e.cell && e.cell->best ? QStringLiteral("★") : QString())
-        << numberItem(o.fitSeconds, 3);
-    row[Status]->setToolTip(QString::fromStdString(o.reason));
+        << numberItem(o.fitSeconds, 3) << textItem(e.sessionName);
+    row[Best]->setData(bool(e.cell && e.cell->best), ExportValueRole);
+    if (!o.reason.empty())
+        row[Status]->setToolTip(QString::fromLatin1(koopman::toString(o.status)) + QStringLiteral(": ") +
+                                QString::fromStdString(o.reason));
+    row[Session]->setToolTip(e.sessionPath);
     showHealth(row[Status], o);
     model_->appendRow(row);
     entries_.push_back(e);
@@ -123,6 +133,7 @@ void ResultsPanel::showImprovement(int modelRow) {
     const std::optional<double> train = e.improvement ? e.improvement->train : std::nullopt;
     item->setText(percentText(test));
     item->setData(test ? -*test : 1e300, Qt::UserRole); // ascending sort puts the largest gain first
+    item->setData(test ? QVariant(100.0 * *test) : QVariant::fromValue(nullptr), ExportValueRole); // percent, as shown
     item->setToolTip(e.improvement ? tr("prediction %1, modeling %2 over the SSM with d = %3")
                                          .arg(percentText(test), percentText(train))
                                          .arg(e.outcome->config.delays)
@@ -155,16 +166,21 @@ void ResultsPanel::refreshSingleFitImprovements() {
     }
 }
 
-void ResultsPanel::addFit(std::shared_ptr<const koopman::FitOutcome> outcome) {
+void ResultsPanel::addFit(std::shared_ptr<const koopman::FitOutcome> outcome, const ResultSource& source,
+                          bool select) {
     ResultEntry e;
     e.outcome = std::move(outcome);
+    e.session = source.session;
+    e.sessionName = source.name;
+    e.sessionPath = source.path;
     appendRow(e);
     refreshSingleFitImprovements();
     view_->resizeColumnsToContents();
-    selectRow(model_->rowCount() - 1);
+    if (select)
+        selectRow(model_->rowCount() - 1);
 }
 
-void ResultsPanel::setSweep(std::shared_ptr<const koopman::SweepResult> result) {
+void ResultsPanel::setSweep(std::shared_ptr<const koopman::SweepResult> result, const ResultSource& source) {
     // Drop the previous sweep's rows, keep single fits.
     for (int r = int(entries_.size()) - 1; r >= 0; --r)
         if (entries_[std::size_t(r)].sweep) {
@@ -179,6 +195,9 @@ void ResultsPanel::setSweep(std::shared_ptr<const koopman::SweepResult> result) 
         e.outcome = std::shared_ptr<const koopman::FitOutcome>(result, &cell.outcome);
         if (!cell.baseline)
             e.improvement = result->improvementOf(cell);
+        e.session = source.session;
+        e.sessionName = source.name;
+        e.sessionPath = source.path;
         appendRow(e);
     }
     refreshSingleFitImprovements();
@@ -208,6 +227,8 @@ void ResultsPanel::clear() {
     sweep_.reset();
 }
 
+const QAbstractItemModel* ResultsPanel::shownModel() const { return proxy_; }
+
 const ResultEntry* ResultsPanel::selected() const {
     const QModelIndexList rows = view_->selectionModel()->selectedRows();
     if (rows.isEmpty())
@@ -228,10 +249,13 @@ namespace kw {
 nlohmann::json ResultsPanel::state() const {
     nlohmann::json rows = nlohmann::json::array();
     for (const ResultEntry& e : entries_) {
+        nlohmann::json row;
         if (e.cell && e.sweep)
-            rows.push_back({{"cell", e.cell - e.sweep->cells.data()}});
+            row = {{"cell", e.cell - e.sweep->cells.data()}};
         else
-            rows.push_back({{"fit", e.outcome->toJson()}, {"config", e.outcome->config.toJson()}});
+            row = {{"fit", e.outcome->toJson()}, {"config", e.outcome->config.toJson()}};
+        row["session"] = {{"name", e.sessionName.toStdString()}, {"path", e.sessionPath.toStdString()}};
+        rows.push_back(std::move(row));
     }
     const QModelIndexList selected = view_->selectionModel()->selectedRows();
     const int sortColumn = view_->horizontalHeader()->sortIndicatorSection();
@@ -248,7 +272,7 @@ nlohmann::json ResultsPanel::state() const {
                  : nlohmann::json(nullptr)}};
 }
 
-QString ResultsPanel::setState(const nlohmann::json& s) {
+QString ResultsPanel::setState(const nlohmann::json& s, const ResultSource& source) {
     if (!s.is_object() || !s.contains("rows") || !s["rows"].is_array())
         return tr("results.rows: expected an array");
     std::shared_ptr<const koopman::SweepResult> sweep;
@@ -278,6 +302,16 @@ QString ResultsPanel::setState(const nlohmann::json& s) {
                 e.outcome = std::make_shared<const koopman::FitOutcome>(std::move(o));
             } else {
                 return tr("%1: expected \"fit\" or \"cell\"").arg(where);
+            }
+            // Rows keep the session they ran on; older workspaces name none: the workspace's.
+            e.sessionName = source.name;
+            e.sessionPath = source.path;
+            if (row.contains("session")) {
+                const nlohmann::json& from = row["session"];
+                if (!from.is_object() || !from.value("name", nlohmann::json()).is_string())
+                    return tr("%1.session.name: expected a string").arg(where);
+                e.sessionName = QString::fromStdString(from["name"].get<std::string>());
+                e.sessionPath = QString::fromStdString(from.value("path", std::string()));
             }
             restored.push_back(std::move(e));
         }

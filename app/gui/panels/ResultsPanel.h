@@ -1,4 +1,5 @@
 #pragma once
+#include "koopman/data/Session.h"
 #include "koopman/evaluation/FitRunner.h"
 #include "koopman/evaluation/Sweep.h"
 
@@ -8,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+class QAbstractItemModel;
 class QSortFilterProxyModel;
 class QStandardItem;
 class QStandardItemModel;
@@ -21,6 +23,18 @@ struct ResultEntry {
     std::shared_ptr<const koopman::SweepResult> sweep; ///< set for sweep cells
     const koopman::SweepCell* cell = nullptr;          ///< inside `sweep`
     std::optional<koopman::Improvement> improvement;
+    /// The session the fit ran on: rows of an earlier session stay in the table, named, and
+    /// draw their traces on their own session (null for rows restored from a workspace).
+    std::shared_ptr<const koopman::Session> session;
+    QString sessionName; ///< shown in the Session column
+    QString sessionPath; ///< its source, the column's tooltip
+};
+
+/// @brief Where a result came from: the session it ran on.
+struct ResultSource {
+    std::shared_ptr<const koopman::Session> session;
+    QString name;
+    QString path;
 };
 
 /// @brief The Results dock: a sortable table of every fit — basis, model, ρ, d, dims,
@@ -31,15 +45,20 @@ class ResultsPanel : public QWidget {
     Q_OBJECT
 public:
     enum Column { Basis, Model, Degree, Delays, BasisDim, LiftedDim, Modeling, Prediction,
-                  Improvement, Status, Best, Seconds, ColumnCount };
+                  Improvement, Status, Best, Seconds, Session, ColumnCount };
     /// On the Status item of a fit with health warnings (docs/health.md): how many; the item
     /// then carries a warning icon and the warnings in its tooltip.
     static constexpr int HealthWarningsRole = Qt::UserRole + 1;
+    /// On every item: its value for a JSON export — a double for numbers (a nullptr QVariant
+    /// where there is none), a bool for Best, else the text.
+    static constexpr int ExportValueRole = Qt::UserRole + 2;
     explicit ResultsPanel(QWidget* parent = nullptr);
 
-    void addFit(std::shared_ptr<const koopman::FitOutcome> outcome);
+    /// Appends a fit's row (selected when `select`).
+    void addFit(std::shared_ptr<const koopman::FitOutcome> outcome, const ResultSource& source = {},
+                bool select = true);
     /// Replaces the previous sweep's rows with this sweep's cells.
-    void setSweep(std::shared_ptr<const koopman::SweepResult> result);
+    void setSweep(std::shared_ptr<const koopman::SweepResult> result, const ResultSource& source = {});
     void clear();
 
     [[nodiscard]] int rowCount() const;
@@ -49,6 +68,8 @@ public:
     [[nodiscard]] const ResultEntry* selected() const;
     [[nodiscard]] std::shared_ptr<const koopman::SweepResult> lastSweep() const { return sweep_; }
     [[nodiscard]] QStandardItemModel* model() const { return model_; }
+    /// The table as shown: sorted as the user sorted it (what exports write).
+    [[nodiscard]] const QAbstractItemModel* shownModel() const;
     [[nodiscard]] QTableView* view() const { return view_; }
     void selectRow(int modelRow);
     /// Selects the sweep cell with the lowest validation NRMSE among the best degrees;
@@ -60,8 +81,8 @@ public:
     /// row or null, "sort": {"column", "descending"} or null}.
     [[nodiscard]] nlohmann::json state() const;
     /// Rebuilds the table from a state() without refitting (the rows keep no models); returns
-    /// "" or a message naming the field.
-    [[nodiscard]] QString setState(const nlohmann::json& state);
+    /// "" or a message naming the field. Rows saved without a session name get `source`'s.
+    [[nodiscard]] QString setState(const nlohmann::json& state, const ResultSource& source = {});
 
 signals:
     void selectionChanged();

@@ -20,6 +20,7 @@
 #include "report/ReportWriter.h"
 
 #include <QAction>
+#include <QCloseEvent>
 #include <QApplication>
 #include <QDir>
 #include <QDockWidget>
@@ -35,6 +36,8 @@
 #include <QStatusBar>
 #include <QTabWidget>
 #include <qcustomplot.h>
+
+#include <algorithm>
 
 namespace kw {
 
@@ -75,6 +78,7 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
     // Live recording from a rig. The panel's own emergency stop can be tabbed away or the
     // dock closed, so the status bar carries a second one that is always on screen.
     auto* serial = new SerialPanel(this);
+    serial_ = serial;
     serial->setObjectName(QStringLiteral("serialPanel"));
     // In a scroll area: the panel's plots stacked are taller than a screen.
     auto* serialScroll = new QScrollArea(this);
@@ -117,6 +121,7 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
                    .arg(registry_.entries("basis").size())
                    .arg(registry_.entries("model").size()));
 
+    connect(session_, &SessionPanel::sessionOpened, this, &MainWindow::onSessionOpened);
     connect(session_, &SessionPanel::sessionChanged, this, &MainWindow::onSessionChanged);
     connect(session_, &SessionPanel::errorOccurred, this, &MainWindow::showError);
     connect(session_, &SessionPanel::warningIssued, log_, &LogPanel::warning);
@@ -126,20 +131,29 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
     connect(plots_, &PlotsPanel::errorOccurred, log_, &LogPanel::warning);
     connect(analysis_, &AnalysisPanel::errorOccurred, log_, &LogPanel::warning);
     connect(results_, &ResultsPanel::selectionChanged, this, [this] {
-        if (const ResultEntry* e = results_->selected(); e && session_->hasSession()) {
-            plots_->showEntry(*e, session_->sharedSession());
-            analysis_->showEntry(*e, session_->sharedSession());
+        // A row draws on the session it ran on, which may be one opened before this one.
+        if (const ResultEntry* e = results_->selected()) {
+            const auto session = e->session ? e->session : session_->sharedSession();
+            if (session) {
+                plots_->showEntry(*e, session);
+                analysis_->showEntry(*e, session);
+            }
         }
     });
     connect(runner_, &JobRunner::started, this, [this](quint64, const QString& what) {
         cancel_->setEnabled(true);
+        sweepTotal_ = 0;
+        jobCancelled_ = false;
+        progress_->setFormat(QStringLiteral("%p%"));
         progress_->setRange(0, 0);
         showStatus(tr("Running a %1…").arg(what));
     });
     connect(runner_, &JobRunner::progress, this, [this](quint64, int done, int total, const QString& label) {
+        sweepTotal_ = total;
         progress_->setRange(0, total);
         progress_->setValue(done);
-        showStatus(tr("%1 of %2: %3").arg(done).arg(total).arg(label));
+        if (!runner_->isStopping()) // "stopping…" stays until the finished cells are in
+            showStatus(tr("%1 of %2: %3").arg(done).arg(total).arg(label));
     });
     connect(runner_, &JobRunner::fitProgress, this,
             [this](quint64, const QString& stage, double fraction) {
@@ -149,8 +163,10 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
             });
     connect(runner_, &JobRunner::idle, this, [this] {
         cancel_->setEnabled(false);
-        progress_->setRange(0, 1);
-        progress_->setValue(1);
+        if (!jobCancelled_) { // a cancelled job keeps the share it did, not 100 %
+            progress_->setRange(0, 1);
+            progress_->setValue(1);
+        }
         emit jobFinished();
     });
     connect(runner_, &JobRunner::fitFinished, this,
@@ -169,21 +185,52 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
                     log_->warning(why);
                     showStatus(tr("Fit %1").arg(why), true);
                 }
-                results_->addFit(std::move(outcome));
+                // A fit of a session closed meanwhile gets its row (named in the Session
+                // column) but is not drawn over the session now open.
+                results_->addFit(std::move(outcome), jobSource_, jobEpoch_ == sessionEpoch_);
+                resultsUnsaved_ = true;
             });
     connect(runner_, &JobRunner::sweepFinished, this,
             [this](quint64, std::shared_ptr<const koopman::SweepResult> result) {
-                results_->setSweep(result);
+                const int kept = int(result->cells.size());
+                if (result->cancelled) {
+                    // What a cancelled sweep finished is kept; the bar shows how far it got.
+                    const QString of = sweepTotal_ > 0 ? tr("%1 of %2").arg(kept).arg(sweepTotal_)
+                                                       : QString::number(kept);
+                    progress_->setRange(0, std::max(1, sweepTotal_));
+                    progress_->setValue(sweepTotal_ > 0 ? kept : 0);
+                    progress_->setFormat(tr("stopped: %1 cells").arg(of));
+                    showStatus(kept > 0 ? tr("Sweep cancelled after %1 s: %2 cells finished, kept in the results")
+                                              .arg(result->seconds, 0, 'f', 1)
+                                              .arg(of)
+                                        : tr("Sweep cancelled before any cell finished"));
+                    log_->info(status_->text());
+                    if (kept == 0)
+                        return; // nothing to show: the previous sweep's rows stay
+                } else {
+                    showStatus(tr("Sweep finished: %1 cells in %2 s").arg(kept).arg(result->seconds, 0, 'f', 1));
+                    log_->info(status_->text());
+                }
+                results_->setSweep(result, jobSource_);
+                resultsUnsaved_ = true;
+                if (jobEpoch_ != sessionEpoch_)
+                    return; // a sweep of a session closed meanwhile: rows, not figures
                 plots_->showSweep(*result);
                 results_->selectBestSweepCell(); // its traces are drawn off-thread
-                showStatus(tr("Sweep finished: %1 cells in %2 s").arg(result->cells.size())
-                                     .arg(result->seconds, 0, 'f', 1));
-                log_->info(status_->text());
             });
     connect(runner_, &JobRunner::failed, this, [this](quint64, const QString& message) { showError(message); });
     connect(runner_, &JobRunner::cancelled, this, [this](quint64) {
-        showStatus(tr("Cancelled"));
-        log_->info(tr("job cancelled"));
+        jobCancelled_ = true;
+        if (runner_->isStopping()) {
+            showStatus(tr("Stopping the sweep after the cells running now; the finished cells are kept…"));
+            log_->info(tr("sweep cancelled: stopping after the cells running now"));
+        } else {
+            progress_->setRange(0, 1);
+            progress_->setValue(0);
+            progress_->setFormat(tr("cancelled"));
+            showStatus(tr("Cancelled"));
+            log_->info(tr("job cancelled"));
+        }
     });
     QSettings settings;
     // The first start fills most of the screen; later ones come back as they were left.
@@ -256,8 +303,11 @@ bool MainWindow::openPath(const QString& path) {
 }
 
 QString MainWindow::saveWorkspace(const QString& path) {
-    return workspace::write(
+    QString error = workspace::write(
         {session_->state(), setup_->state(), results_->state(), plots_->state()}, path);
+    if (error.isEmpty())
+        resultsUnsaved_ = false;
+    return error;
 }
 
 QString MainWindow::openWorkspace(const QString& path) {
@@ -272,7 +322,7 @@ QString MainWindow::openWorkspace(const QString& path) {
     if (error.isEmpty() && !state.setup.is_null())
         error = setup_->setState(state.setup);
     if (error.isEmpty() && !state.results.is_null()) {
-        error = results_->setState(state.results);
+        error = results_->setState(state.results, currentSource());
         if (error.isEmpty() && results_->lastSweep())
             plots_->showSweep(*results_->lastSweep());
     }
@@ -280,6 +330,7 @@ QString MainWindow::openWorkspace(const QString& path) {
         error = plots_->setState(state.plots);
     if (!error.isEmpty())
         return QStringLiteral("%1: %2").arg(path, error);
+    resultsUnsaved_ = false;
     showStatus(tr("Workspace %1 open").arg(QFileInfo(path).fileName()));
     log_->info(tr("workspace %1 restored (%2 result rows; restored rows keep no model: fit again "
                   "for traces)")
@@ -313,11 +364,46 @@ void MainWindow::onSessionChanged() {
     log_->info(status_->text());
 }
 
+ResultSource MainWindow::currentSource() const {
+    if (!session_->hasSession())
+        return {};
+    return {session_->sharedSession(), QString::fromStdString(session_->session().name),
+            QFileInfo(session_->sourcePath()).absoluteFilePath()};
+}
+
+void MainWindow::onSessionOpened() {
+    // Everything that shows one session's data forgets the old one: the selected result,
+    // its traces, the sweep figures and the analysis. The result rows stay, each naming its
+    // session, and draw on their own session when selected again.
+    ++sessionEpoch_;
+    results_->view()->clearSelection();
+    plots_->clear();
+    analysis_->reset();
+}
+
+bool MainWindow::refuseWhileBusy(const QString& what) {
+    if (!runner_->isBusy())
+        return false;
+    // Starting a job would supersede the running one and drop its work without a word.
+    const QString message =
+        runner_->isStopping()
+            ? tr("The sweep is stopping; start the %1 when its finished cells are in.").arg(what)
+            : tr("A %1 is running: the %2 was not started. Wait for it, or cancel it (Ctrl+.) first.")
+                  .arg(runner_->busyWith(), what);
+    log_->warning(message);
+    showStatus(message, true);
+    return true;
+}
+
 void MainWindow::runFit() {
     if (!session_->hasSession()) {
         showStatus(tr("Open a session first."), true);
         return;
     }
+    if (refuseWhileBusy(tr("fit")))
+        return;
+    jobSource_ = currentSource();
+    jobEpoch_ = sessionEpoch_;
     runner_->startFit(session_->sharedSession(), setup_->fitRequest());
 }
 
@@ -326,7 +412,61 @@ void MainWindow::runSweep() {
         showStatus(tr("Open a session first."), true);
         return;
     }
+    if (refuseWhileBusy(tr("sweep")))
+        return;
+    jobSource_ = currentSource();
+    jobEpoch_ = sessionEpoch_;
     runner_->startSweep(session_->sharedSession(), setup_->sweepRequest());
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+    QStringList pending;
+    if (resultsUnsaved_)
+        pending << tr("results not saved in a workspace (%1 rows)").arg(results_->rowCount());
+    if (runner_->isBusy())
+        pending << tr("a %1 still running").arg(runner_->busyWith());
+#ifdef KW_HAVE_SERIAL
+    if (serial_ && serial_->isRecording())
+        pending << tr("a recording in progress (it ends incomplete, the rig is sent SAFE)");
+#endif
+    if (pending.isEmpty()) {
+        event->accept();
+        return;
+    }
+    const QString question = tr("Quit Koopman Workbench with %1?").arg(pending.join(tr(", ")));
+    QMessageBox::StandardButtons buttons = QMessageBox::Discard | QMessageBox::Cancel;
+    if (resultsUnsaved_)
+        buttons |= QMessageBox::Save;
+    const QMessageBox::StandardButton answer =
+        closePrompt_ ? closePrompt_(question, buttons)
+                     : QMessageBox::question(this, tr("Quit"), question, buttons, QMessageBox::Cancel);
+    if (answer == QMessageBox::Save) {
+        const QString path = workspacePathPrompt_
+                                 ? workspacePathPrompt_()
+                                 : QFileDialog::getSaveFileName(this, tr("Save workspace"),
+                                                                QStringLiteral("study.kwworkspace"),
+                                                                tr("Workspace (*.kwworkspace)"));
+        if (path.isEmpty()) {
+            event->ignore();
+            return;
+        }
+        if (const QString error = saveWorkspace(path); !error.isEmpty()) {
+            showError(error);
+            event->ignore();
+            return;
+        }
+        log_->info(tr("workspace saved to %1").arg(path));
+    } else if (answer != QMessageBox::Discard) {
+        showStatus(tr("Quit cancelled"));
+        event->ignore();
+        return;
+    }
+#ifdef KW_HAVE_SERIAL
+    if (serial_ && serial_->isRecording())
+        serial_->emergencyStop();
+#endif
+    runner_->cancel();
+    event->accept();
 }
 
 void MainWindow::cancelJob() { runner_->cancel(); }
@@ -425,7 +565,7 @@ void MainWindow::exportResults() {
                                                       tr("CSV (*.csv);;Markdown (*.md);;LaTeX (*.tex);;JSON (*.json)"));
     if (path.isEmpty())
         return;
-    const QString error = exportResultsTable(*results_->model(), path);
+    const QString error = exportResultsTable(*results_->shownModel(), path); // in the order shown
     error.isEmpty() ? log_->info(tr("results written to %1").arg(path)) : showError(error);
 }
 

@@ -1,7 +1,11 @@
 #pragma once
+#include "gui/panels/ResultsPanel.h"
 #include "jobs/JobSlot.h"
 
 #include <QMainWindow>
+#include <QMessageBox>
+
+#include <functional>
 
 class QLabel;
 class QMenu;
@@ -16,7 +20,7 @@ class LogPanel;
 class ModelSetupPanel;
 class PlotsPanel;
 class PluginRegistry;
-class ResultsPanel;
+class SerialPanel;
 class SessionPanel;
 
 /// @brief The workbench window: composition only. It owns the panels as docks, the menus
@@ -37,6 +41,19 @@ public:
     [[nodiscard]] const PluginRegistry& registry() const { return registry_; }
     /// The status bar's message (errors are shown there and in the Log panel).
     [[nodiscard]] QString statusText() const;
+    /// The progress bar (a cancelled sweep shows the share of cells it finished).
+    [[nodiscard]] QProgressBar* progressBar() const { return progress_; }
+    /// True when the Results table holds rows not saved in a workspace since they came.
+    [[nodiscard]] bool hasUnsavedResults() const { return resultsUnsaved_; }
+
+    /// Asks whether to quit with unsaved work: gets the question and the buttons offered
+    /// (Save only when there are unsaved results), returns the one chosen.
+    using ClosePrompt =
+        std::function<QMessageBox::StandardButton(const QString& question, QMessageBox::StandardButtons buttons)>;
+    /// Replaces the quit question's message box (tests answer it; null: the message box).
+    void setClosePrompt(ClosePrompt prompt) { closePrompt_ = std::move(prompt); }
+    /// Replaces the "Save workspace" file dialog the quit question's Save opens (tests).
+    void setWorkspacePathPrompt(std::function<QString()> prompt) { workspacePathPrompt_ = std::move(prompt); }
 
 public slots:
     bool openPath(const QString& path);
@@ -56,7 +73,17 @@ public slots:
 signals:
     void jobFinished();
 
+protected:
+    /// Quit (Ctrl+Q) and closing the window ask first when results are unsaved, a fit or
+    /// sweep is running, or a recording is in progress.
+    void closeEvent(QCloseEvent* event) override;
+
 private:
+    /// The open session as a result's source (its name and path).
+    [[nodiscard]] ResultSource currentSource() const;
+    /// A running job is never silently replaced: says so and returns true when busy.
+    bool refuseWhileBusy(const QString& what);
+    void onSessionOpened();
     void createMenus();
     void showStatus(const QString& text, bool isError = false);
     void showError(const QString& message);
@@ -83,6 +110,15 @@ private:
     QPushButton* cancel_;
     QLabel* status_;
     QMenu* recentMenu_ = nullptr;
+    SerialPanel* serial_ = nullptr;
+    ResultSource jobSource_;   ///< the session the running job works on
+    quint64 sessionEpoch_ = 0; ///< counts the sessions opened
+    quint64 jobEpoch_ = 0;     ///< sessionEpoch_ when the running job started
+    int sweepTotal_ = 0;       ///< the running sweep's cell count, once its progress says
+    bool jobCancelled_ = false;
+    bool resultsUnsaved_ = false;
+    ClosePrompt closePrompt_;
+    std::function<QString()> workspacePathPrompt_;
     JobSlot rateJob_; ///< measures the host's fit rate once, off the GUI thread
 };
 

@@ -20,3 +20,11 @@ kw_add_test(test_gui_results_health SOURCES ResultsHealthTest.cpp LIBS koopman_g
 kw_add_test(test_gui_analysis SOURCES AnalysisPanelTest.cpp LIBS koopman_gui TIMEOUT 600)
 add_dependencies(test_gui_analysis ${kw_plugin_targets})
 kw_add_test(test_gui_results_table SOURCES ResultsTableTest.cpp LIBS koopman_gui)
+kw_add_test(test_gui_session_switch SOURCES SessionSwitchTest.cpp LIBS koopman_gui TIMEOUT 600)
+add_dependencies(test_gui_session_switch ${kw_plugin_targets})
+target_compile_definitions(test_gui_session_switch PRIVATE KW_DEMO_SESSION="${CMAKE_SOURCE_DIR}/resources/demo-session")
+if(TARGET koopman_serial)
+    # The quit question during a recording uses the virtual rig of tests/app/serial.
+    target_include_directories(test_gui_session_switch PRIVATE "${CMAKE_SOURCE_DIR}/tests/app/serial")
+    target_link_libraries(test_gui_session_switch PRIVATE koopman_serial)
+endif()

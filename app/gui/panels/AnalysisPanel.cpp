@@ -99,6 +99,14 @@ void AnalysisPanel::showEntry(const ResultEntry& entry,
         start();
 }
 
+void AnalysisPanel::reset() {
+    job_.cancel();
+    outcome_.reset();
+    session_.reset();
+    dirty_ = false;
+    clear(QString());
+}
+
 void AnalysisPanel::showEvent(QShowEvent* event) {
     QWidget::showEvent(event);
     if (dirty_)

@@ -30,6 +30,9 @@ public:
     /// Analyses `entry`'s model on `session` (now if the tab is visible, else when shown).
     void showEntry(const ResultEntry& entry, std::shared_ptr<const koopman::Session> session);
 
+    /// Forgets the model shown (another session was opened); a running analysis is dropped.
+    void reset();
+
     /// The analysis drawn last (null before any).
     [[nodiscard]] const koopman::ModelAnalysis* current() const {
         return current_ ? &*current_ : nullptr;

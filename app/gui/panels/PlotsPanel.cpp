@@ -217,6 +217,20 @@ void PlotsPanel::showSweep(const koopman::SweepResult& result) {
     degree_->replot();
 }
 
+void PlotsPanel::clear() {
+    traceJob_.cancel();
+    cell_.reset();
+    session_.reset();
+    current_.reset();
+    for (QCustomPlot* p : plots()) {
+        // Empty axes under no title: the old figures' titles go with their data.
+        resetPlot(p, QString(), 1);
+        p->legend->setVisible(false);
+        p->replot();
+    }
+    cursor_->setText(QString());
+}
+
 } // namespace kw
 
 namespace kw {

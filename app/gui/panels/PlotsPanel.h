@@ -42,6 +42,9 @@ public:
     [[nodiscard]] QString readoutAt(double t, int output) const;
     /// Redraws the sweep figures.
     void showSweep(const koopman::SweepResult& result);
+    /// Forgets everything shown (another session was opened): the traces (a simulation still
+    /// running is dropped), the sweep's bar charts and the NRMSE over ρ.
+    void clear();
 
     /// What the panel shows, as a workspace saves it: {"tab": index, "traces": "prediction"
     /// or "modeling", "residual": bool}.

@@ -15,6 +15,7 @@
 #include <QLabel>
 #include <QPushButton>
 #include <QSettings>
+#include <QSignalBlocker>
 #include <QSpinBox>
 #include <QTableWidget>
 #include <QVBoxLayout>
@@ -118,6 +119,7 @@ void SessionPanel::setSession(koopman::Session session, const QString& source) {
     for (const std::string& w : session_->warnings)
         emit warningIssued(QString::fromStdString(w));
     refreshTable();
+    emit sessionOpened();
     emit sessionChanged();
 }
 
@@ -167,13 +169,30 @@ void SessionPanel::refreshTable() {
         for (int c = 0; c < cells.size(); ++c)
             runs_->setItem(i, c, new QTableWidgetItem(cells[c]));
     }
-    if (!s.runs.empty())
-        runs_->setCurrentCell(0, 0);
+    // The editor and the raw plot always show a run of this session: setCurrentCell emits
+    // nothing when the old session's current cell was (0, 0) already, so show it here, or
+    // the old run's length would stay behind in the split box (issue 13).
+    {
+        const QSignalBlocker block(runs_);
+        if (!s.runs.empty())
+            runs_->setCurrentCell(0, 0);
+    }
+    showRun(s.runs.empty() ? -1 : 0);
 }
 
 void SessionPanel::showRun(int row) {
-    if (!session_ || row < 0 || row >= int(session_->runs.size()))
+    if (!session_ || row < 0 || row >= int(session_->runs.size())) {
+        // No run: an empty editor and an empty plot, nothing of a session before.
+        shownRun_ = -1;
+        role_->setEnabled(false);
+        split_->setEnabled(false);
+        resetPlot(plot_, QString(), 2);
+        plot_->legend->setVisible(false);
+        plot_->replot();
         return;
+    }
+    shownRun_ = row;
+    role_->setEnabled(true);
     const koopman::Run& run = session_->runs[std::size_t(row)];
     role_->setCurrentIndex(int(run.role));
     split_->setRange(1, std::max<int>(1, int(run.samples()) - 1));
@@ -204,7 +223,7 @@ void SessionPanel::showRun(int row) {
 
 void SessionPanel::applyRoleEdit() {
     const int row = runs_->currentRow();
-    if (!session_ || row < 0)
+    if (!session_ || row < 0 || row != shownRun_ || row >= int(session_->runs.size()))
         return;
     // Copy on write: jobs and plots may still hold the session as it was.
     auto edited = std::make_shared<koopman::Session>(*session_);

@@ -47,8 +47,15 @@ public slots:
     void chooseCsv();
     void chooseMat();
 
+    /// The run shown in the Role/Split editor and the raw plot (-1: none).
+    [[nodiscard]] int shownRun() const { return shownRun_; }
+
 signals:
+    /// The session changed: another one was opened, or a run's role or split was edited.
     void sessionChanged();
+    /// Another session was opened (emitted before sessionChanged): per-session state
+    /// elsewhere (selections, traces, analysis) must be reset.
+    void sessionOpened();
     void errorOccurred(const QString& message);
     void warningIssued(const QString& message);
 
@@ -67,6 +74,7 @@ private:
     QComboBox* role_;
     QSpinBox* split_;
     QCustomPlot* plot_;
+    int shownRun_ = -1;
 };
 
 } // namespace kw

@@ -35,6 +35,8 @@ public:
     void setSessionFolder(const QString& folder);
     /// The excitation the current settings give over the planned duration, one row a sample.
     [[nodiscard]] koopman::Matrix previewExcitation() const;
+    /// True while a run is being recorded (quitting asks first).
+    [[nodiscard]] bool isRecording() const { return recording_; }
 
 public slots:
     void refreshPorts();

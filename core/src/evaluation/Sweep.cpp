@@ -1,6 +1,7 @@
 #include "koopman/evaluation/Sweep.h"
 
 #include "koopman/Error.h"
+#include "koopman/evaluation/FitGuard.h"
 #include "koopman/evaluation/FitStatusOf.h"
 #include "koopman/evaluation/MemoryBudget.h"
 #include "koopman/evaluation/ParallelFor.h"
@@ -117,6 +118,18 @@ ModelConfig configOf(const SweepCell& cell, const ModelConfig& common) {
     return c;
 }
 
+FitRequest fitRequestOf(const SweepCell& cell, const SweepRequest& request,
+                        const MachineRate& cellRate) {
+    FitRequest fit;
+    fit.config = configOf(cell, request.common);
+    fit.maxMemoryBytes = request.maxMemoryBytes;
+    fit.maxSeconds = request.maxSeconds;
+    fit.rate = cellRate;
+    fit.validationFraction = request.validationFraction;
+    fit.horizon = request.horizon;
+    return fit;
+}
+
 /// runFit never throws for a bad fit, but a cell must not stop the sweep even when
 /// something escapes it (an InputError of this cell's delays, a bad_alloc while sizing):
 /// such a cell gets the status and reason the one mapping gives, as inside runFit.
@@ -158,6 +171,29 @@ nlohmann::json optionalJson(const std::optional<double>& v) {
 }
 
 } // namespace
+
+std::vector<std::size_t> largestFirst(const Session& session, const SweepRequest& request,
+                                      const PluginLookup& plugins, const MachineRate& cellRate,
+                                      const std::vector<SweepCell>& cells,
+                                      const MemoryBudget* budget) {
+    std::vector<double> flops(cells.size(), 0.0);
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+        try {
+            flops[i] = assessFit(session, fitRequestOf(cells[i], request, cellRate), plugins,
+                                 budget)
+                           .estimate.flops;
+        } catch (...) {
+            flops[i] = 0.0; // a cell its plugin rejects fails at once: no need to start it early
+        }
+    }
+    std::vector<std::size_t> order(cells.size());
+    for (std::size_t i = 0; i < order.size(); ++i)
+        order[i] = i;
+    // Stable: cells of equal cost keep the documented order.
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return flops[a] > flops[b]; });
+    return order;
+}
 
 std::string SweepCell::label() const {
     std::ostringstream s;
@@ -298,16 +334,15 @@ SweepResult runSweep(const Session& session, const SweepRequest& request,
     // degree (test parts never take part) and the fit on all training data whose numbers
     // the cell reports. Only the current leader of each group keeps its model, so a wide
     // sweep never holds every fitted model at once.
-    parallelFor(result.cells.size(), request.jobs, [&](std::size_t i) {
+    // Largest first, so that the sweep does not end on one long cell while the other
+    // workers idle; the result keeps the documented order.
+    const std::vector<std::size_t> order = largestFirst(session, request, plugins, cellRate,
+                                                        result.cells, budget);
+    parallelFor(order.size(), request.jobs, [&](std::size_t position) {
+        const std::size_t i = order[position];
         SweepCell& cell = result.cells[i];
-        FitRequest fit;
-        fit.config = configOf(cell, request.common);
-        fit.maxMemoryBytes = request.maxMemoryBytes;
-        fit.maxSeconds = request.maxSeconds;
-        fit.rate = cellRate;
-        fit.validationFraction = request.validationFraction;
-        fit.horizon = request.horizon;
-        cell.outcome = guardedFit(session, fit, plugins, budget, cancel);
+        cell.outcome =
+            guardedFit(session, fitRequestOf(cell, request, cellRate), plugins, budget, cancel);
 
         const std::lock_guard<std::mutex> lock(mutex);
         ran[i] = 1;

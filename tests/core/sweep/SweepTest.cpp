@@ -6,6 +6,7 @@
 
 #include "koopman/Error.h"
 #include "koopman/data/SessionIo.h"
+#include "koopman/evaluation/FitGuard.h"
 #include "koopman/evaluation/FitRunner.h"
 #include "koopman/evaluation/ParallelFor.h"
 #include "koopman/evaluation/Sweep.h"
@@ -335,6 +336,31 @@ private slots:
         QCOMPARE(seen, std::vector<int>(3, expected));
         QVERIFY(2 * expected <= std::max(2, koopman::workerCount(0)));
         QCOMPARE(koopman::blasThreads(), before);
+    }
+
+    void cellsStartLargestFirst() {
+        // One worker: cells finish in the order they start. Each cell's work as the guard
+        // estimates it must not grow along that order, and the documented result order stays.
+        SweepRequest r = smallRequest();
+        r.jobs = 1;
+        std::vector<std::string> finished;
+        const SweepResult result = koopman::runSweep(
+            session_, r, lookup_,
+            [&](int, int, const std::string& label) { finished.push_back(label); });
+        QCOMPARE(finished.size(), result.cells.size());
+        std::map<std::string, double> flops;
+        for (const SweepCell& c : result.cells) {
+            koopman::FitRequest fit;
+            fit.config = c.outcome.config;
+            fit.validationFraction = r.validationFraction;
+            flops[c.label()] = koopman::assessFit(session_, fit, lookup_).estimate.flops;
+        }
+        for (std::size_t i = 1; i < finished.size(); ++i)
+            QVERIFY2(flops.at(finished[i - 1]) >= flops.at(finished[i]),
+                     (finished[i - 1] + " started before the larger " + finished[i]).c_str());
+        QVERIFY(finished.front() != result.cells.front().label()); // the order really changed
+        for (std::size_t i = 0; i < result.cells.size(); ++i)
+            QCOMPARE(result.cells[i].label(), small_.cells[i].label());
     }
 
     void delayRangeAddsOneSsmPerDelayCount() {

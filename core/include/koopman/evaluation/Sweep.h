@@ -107,6 +107,16 @@ using SweepProgress = std::function<void(int done, int total, const std::string&
                                    const PluginLookup& plugins, const SweepProgress& progress = {},
                                    CancelFlag cancel = nullptr, MemoryBudget* budget = nullptr);
 
+/// The order in which runSweep starts `cells` (positions into it): the largest estimated work
+/// (assessFit's flops at `cellRate`) first, cells of equal cost in their documented order.
+/// A cell whose estimate throws counts as zero work.
+[[nodiscard]] std::vector<std::size_t> largestFirst(const Session& session,
+                                                    const SweepRequest& request,
+                                                    const PluginLookup& plugins,
+                                                    const MachineRate& cellRate,
+                                                    const std::vector<SweepCell>& cells,
+                                                    const MemoryBudget* budget = nullptr);
+
 /// The JSON of a request (for provenance and results.json).
 [[nodiscard]] nlohmann::json toJson(const SweepRequest& request);
 

@@ -48,6 +48,10 @@ void fitBench(benchmark::State& state, const koopman::Session& session, const st
     state.counters["fit/bound+cross"] = outcome.fitSeconds / boundWithCross;
     state.counters["fit_GFLOP/s"] =
         (k * n * n + 2.0 * k * n * targets) / outcome.fitSeconds * 1e-9;
+    // The share of the calibrated machine rate the whole fit achieved on its Gram and cross
+    // product (lifting and the solve count as time, not flops: 1 would be the bare DSYRK).
+    state.counters["fit/machine_rate"] =
+        (k * n * n + 2.0 * k * n * targets) / outcome.fitSeconds / rates.syrk;
     state.counters["syrk_GFLOP/s"] = rates.syrk * 1e-9;
     state.counters["gemm_GFLOP/s"] = rates.gemm * 1e-9;
 }

@@ -1,5 +1,7 @@
-// The whole of Algorithm 1 on the paper-shaped soft2d session: three bases x three Koopman
-// models x degrees 1–4 plus the SSM, on all cores (wall time, one run).
+// The paper-shaped sweep (Algorithm 1, METHOD.md §8) on both virtual arms: five bases x the
+// three Koopman models x ρ = 1–3, d = 1, on all cores — the run docs/performance.md compares
+// with tests/bench/numpy_yardstick.py. Wall time, one run; also the sum of the cells' own fit
+// times and how many cells were fitted, diverged or refused (a refused cell costs nothing).
 #include "BenchSupport.h"
 
 #include "koopman/evaluation/Sweep.h"
@@ -8,23 +10,34 @@
 
 namespace {
 
-void BM_Sweep2d(benchmark::State& state) {
+void paperSweep(benchmark::State& state, const koopman::Session& session) {
     koopman::SweepRequest r;
-    r.bases = {"monomial", "hermite", "gaussian"};
+    r.bases = {"monomial", "hermite", "gaussian", "sparse-fourier", "fourier"};
     r.models = {"linear", "bilinear", "nonlinear"};
     r.degreeFrom = 1;
-    r.degreeTo = int(state.range(0));
-    r.ssmBaseline = true;
+    r.degreeTo = 3;
     r.jobs = 0;
     koopman::SweepResult result;
     for (auto _ : state)
-        result = koopman::runSweep(kwbench::soft2dSession(), r, kwbench::plugins());
+        result = koopman::runSweep(session, r, kwbench::plugins());
     double fitSeconds = 0.0;
-    for (const auto& c : result.cells)
+    int refused = 0;
+    int diverged = 0;
+    for (const auto& c : result.cells) {
         fitSeconds += c.outcome.fitSeconds;
+        refused += c.outcome.status == koopman::FitStatus::Refused;
+        diverged += c.outcome.status == koopman::FitStatus::Diverged;
+    }
     state.counters["cells"] = double(result.cells.size());
+    state.counters["refused"] = refused;
+    state.counters["diverged"] = diverged;
     state.counters["sum_fit_s"] = fitSeconds;
 }
-BENCHMARK(BM_Sweep2d)->Arg(4)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+void BM_PaperSweep2d(benchmark::State& s) { paperSweep(s, kwbench::soft2dSession()); }
+void BM_PaperSweep3d(benchmark::State& s) { paperSweep(s, kwbench::soft3dSession()); }
+
+BENCHMARK(BM_PaperSweep2d)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_PaperSweep3d)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 } // namespace

@@ -10,6 +10,8 @@ option(KW_UNITY_BUILD "Compile each target as a few unity translation units" OFF
 # The engine alone: core/ with only Eigen, nlohmann-json and matio (Qt is not even looked
 # for), and the Qt-free checks of tests/qtfree. No plugins, app or Qt Test suites.
 option(KW_CORE_ONLY "Build only the Qt-free core libraries and their Qt-free check" OFF)
+# libFuzzer targets of the readers (tests/fuzz); core-only, clang: the `fuzz` preset.
+option(KW_FUZZ "Build the libFuzzer targets (needs KW_CORE_ONLY and clang)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -69,6 +71,9 @@ if(KW_CORE_ONLY)
     if(KW_BUILD_TESTS)
         enable_testing()
         add_subdirectory(tests/qtfree)
+    endif()
+    if(KW_FUZZ)
+        add_subdirectory(tests/fuzz)
     endif()
     return()
 endif()

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Fuzzes every reader of outside bytes (tests/fuzz) for a bounded time each:
+#   bash packaging/fuzz.sh [SECONDS_PER_TARGET]      (default 60; CI uses this)
+# Builds the core-only clang preset `fuzz` (ASan + UBSan + libFuzzer), then runs each target
+# on a scratch copy of its committed seed corpus (tests/fuzz/corpus/<name>/), so the
+# committed corpus stays small and reviewed. A crash, sanitizer report, leak or hang
+# (-timeout) fails the run; the input is left in build/fuzz/findings/<target>/ — turn it
+# into a file in tests/data/bad/ and a regression test.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+seconds=${1:-60}
+command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ is missing (apt-get install clang)" >&2; exit 1; }
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz
+status=0
+for target in csv session mat model frames; do
+    work=build/fuzz/work/$target findings=build/fuzz/findings/$target
+    rm -rf "$work" && mkdir -p "$work" "$findings"
+    cp tests/fuzz/corpus/$target/* "$work"/
+    echo "== fuzz_$target: ${seconds} s from $(ls tests/fuzz/corpus/$target | wc -l) seeds"
+    if ! ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+        build/fuzz/bin/fuzz_$target -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+            -max_len=65536 -print_final_stats=1 -artifact_prefix="$findings/" "$work" \
+            > "build/fuzz/$target.log" 2>&1; then
+        echo "fuzz_$target FAILED: the input is in $findings/; the log is build/fuzz/$target.log" >&2
+        tail -40 "build/fuzz/$target.log" >&2
+        status=1
+    fi
+    grep -E "^stat::number_of_executed_units|^stat::new_units_added" "build/fuzz/$target.log" || true
+done
+exit $status

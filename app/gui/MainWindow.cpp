@@ -412,11 +412,15 @@ void MainWindow::exportCurrentPlot() {
     QCustomPlot* plot = plots_->tabs()->currentWidget() == analysis_
                             ? analysis_->currentPlot()
                             : plots.value(plots_->tabs()->currentIndex(), plots.first());
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export plot"), QStringLiteral("plot.png"),
-                                                      tr("PNG (*.png);;PDF (*.pdf);;SVG (*.svg)"));
+    const QString print = tr("PNG at 300 dpi, for print (*.png)");
+    QString filter = print;
+    const QString path = QFileDialog::getSaveFileName(
+        this, tr("Export plot"), QStringLiteral("plot.png"),
+        print + tr(";;PNG at screen resolution (*.png);;PDF (*.pdf);;SVG (*.svg)"), &filter);
     if (path.isEmpty())
         return;
-    const QString error = exportPlot(plot, path, plot->width(), plot->height());
+    const QString error =
+        exportPlot(plot, path, plot->width(), plot->height(), filter == print ? 300 : kScreenDpi);
     error.isEmpty() ? log_->info(tr("plot written to %1").arg(path)) : showError(error);
 }
 

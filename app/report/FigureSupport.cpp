@@ -9,7 +9,7 @@ namespace kw {
 std::vector<QCPAxisRect*> resetPlot(QCustomPlot* plot, const QString& title, int panels) {
     plot->clearPlottables();
     plot->clearItems();
-    // The legend lives in an axis rect's inset layout; take it out first so clearing the
+    // The legend lives in a layout of the previous figure; take it out first so clearing the
     // layout (which deletes the rects) does not delete it too.
     if (plot->legend && plot->legend->layout())
         plot->legend->layout()->take(plot->legend);
@@ -18,17 +18,34 @@ std::vector<QCPAxisRect*> resetPlot(QCustomPlot* plot, const QString& title, int
 
     plot->plotLayout()->addElement(0, 0,
                                    new QCPTextElement(plot, title, QFont("sans", 11, QFont::Bold)));
-    std::vector<QCPAxisRect*> rects;
-    for (int i = 0; i < panels; ++i) {
-        auto* rect = new QCPAxisRect(plot);
-        plot->plotLayout()->addElement(i + 1, 0, rect);
-        rects.push_back(rect);
-    }
+    // The legend is a row of its own under the title, never an inset on the data: a legend
+    // inside an axis rect hides the curves (and the "diverged here" mark) beneath it.
     if (!plot->legend)
         plot->legend = new QCPLegend;
-    if (!rects.empty())
-        rects.front()->insetLayout()->addElement(plot->legend, Qt::AlignTop | Qt::AlignRight);
+    plot->legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
+    plot->legend->setWrap(6);
+    plot->legend->setBorderPen(Qt::NoPen);
     plot->legend->setVisible(true);
+    std::vector<QCPAxisRect*> rects;
+    if (panels > 0) {
+        // Centred at its own width: [space][legend][space], the legend's column (and the
+        // row) stretched as little as its entries allow.
+        auto* row = new QCPLayoutGrid;
+        plot->plotLayout()->addElement(1, 0, row);
+        row->addElement(0, 0, new QCPLayoutElement(plot));
+        row->addElement(0, 1, plot->legend);
+        row->addElement(0, 2, new QCPLayoutElement(plot));
+        row->setColumnStretchFactors({1.0, 0.001, 1.0});
+        row->setMargins(QMargins(0, 0, 0, 0));
+        plot->plotLayout()->setRowStretchFactor(1, 0.001);
+    }
+    for (int i = 0; i < panels; ++i) {
+        auto* rect = new QCPAxisRect(plot);
+        plot->plotLayout()->addElement(i + 2, 0, rect);
+        rects.push_back(rect);
+    }
+    if (panels == 0)
+        plot->legend->setVisible(false);
     return rects;
 }
 

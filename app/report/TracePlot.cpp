@@ -8,6 +8,11 @@
 
 #include <qcustomplot.h>
 
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <utility>
+
 namespace kw {
 
 namespace {
@@ -38,11 +43,39 @@ QString cellTitle(const koopman::SweepCell& cell, koopman::PartRole role) {
     return what + ": " + set + " " + QString::fromStdString(koopman::toString(score.status));
 }
 
+/// [min, max] of the finite values (nullopt when there are none).
+std::optional<std::pair<double, double>> finiteRange(const QVector<double>& v) {
+    std::optional<std::pair<double, double>> r;
+    for (const double x : v)
+        if (std::isfinite(x))
+            r = r ? std::make_pair(std::min(r->first, x), std::max(r->second, x))
+                  : std::make_pair(x, x);
+    return r;
+}
+
 QVector<double> toQVector(const std::vector<double>& v) {
     return QVector<double>(v.begin(), v.end());
 }
 
 } // namespace
+
+QCPRange valueRange(const QVector<double>& measured, const QVector<double>& predicted) {
+    const auto m = finiteRange(measured);
+    if (!m)
+        return QCPRange(-1.0, 1.0);
+    double span = m->second - m->first;
+    if (!(span > 0.0))
+        span = std::max(1.0, std::abs(m->second));
+    double lo = m->first - 0.05 * span;
+    double hi = m->second + 0.05 * span;
+    // The model's values widen the range only as far as one measured span beyond the
+    // measurement: a diverging free run would otherwise flatten the measured trace.
+    if (const auto p = finiteRange(predicted)) {
+        lo = std::max(std::min(lo, p->first - 0.05 * span), m->first - span);
+        hi = std::min(std::max(hi, p->second + 0.05 * span), m->second + span);
+    }
+    return QCPRange(lo, hi);
+}
 
 TraceSet computeTraces(const koopman::SweepCell& cell, const koopman::Session& session,
                        koopman::PartRole role) {
@@ -85,17 +118,26 @@ void fillTracePlot(QCustomPlot* plot, const TraceSet& traces) {
             measured->removeFromLegend();
             model->removeFromLegend();
         }
-        measured->rescaleAxes();
-        model->rescaleValueAxis(true, true);
+        if (!traces.time.isEmpty())
+            x->setRange(traces.time.front(), traces.time.back());
+        y->setRange(valueRange(traces.measured[j], traces.predicted[j]));
         x->setLabel(j == n - 1 ? QString("time (s)") : QString());
         y->setLabel(traces.axisLabels[j]);
         if (traces.divergedAtTime) {
+            auto* line = new QCPItemStraightLine(plot);
+            line->setClipAxisRect(rects[j]);
+            line->point1->setAxes(x, y);
+            line->point2->setAxes(x, y);
+            line->point1->setCoords(*traces.divergedAtTime, 0.0);
+            line->point2->setCoords(*traces.divergedAtTime, 1.0);
+            line->setPen(QPen(QColor(170, 0, 0), 1.0, Qt::DotLine));
             auto* text = new QCPItemText(plot);
             text->setClipAxisRect(rects[j]);
             text->position->setAxes(x, y);
             text->position->setTypeY(QCPItemPosition::ptAxisRectRatio);
-            text->position->setCoords(*traces.divergedAtTime, 0.1);
-            text->setPositionAlignment(Qt::AlignLeft | Qt::AlignTop);
+            text->position->setCoords(*traces.divergedAtTime, 0.95);
+            text->setPositionAlignment(Qt::AlignLeft | Qt::AlignBottom);
+            text->setPadding(QMargins(4, 0, 0, 0));
             text->setText("model diverged here");
             text->setColor(QColor(170, 0, 0));
         }

@@ -16,6 +16,7 @@
 #include <vector>
 
 class QCustomPlot;
+class QCPRange;
 
 namespace kw {
 
@@ -42,7 +43,14 @@ struct TraceSet {
 [[nodiscard]] TraceSet computeTraces(const koopman::SweepCell& cell,
                                      const koopman::Session& session, koopman::PartRole role);
 
-/// Clears `plot` and draws the traces: one panel per output, time in s on the bottom axis.
+/// The value range of one output's panel: the measured trace's finite range padded by 5 %,
+/// widened by the model's values at most one measured span beyond it (a diverging free run
+/// must not autoscale the axis to its blow-up and flatten the measurement).
+[[nodiscard]] QCPRange valueRange(const QVector<double>& measured, const QVector<double>& predicted);
+
+/// Clears `plot` and draws the traces: one panel per output, time in s on the bottom axis;
+/// a diverged model gets a dotted line and "model diverged here" at the bottom of the panel
+/// where its free run stopped.
 void fillTracePlot(QCustomPlot* plot, const TraceSet& traces);
 
 /// For each Koopman model of the sweep, its best-scoring cell (the best cells of all its

@@ -1,5 +1,6 @@
 #include "gui/panels/PlotsPanel.h"
 
+#include "gui/plots/DegreePlot.h"
 #include "gui/plots/PlotStyle.h"
 #include "report/FigureSupport.h"
 #include "report/NrmseBarChart.h"
@@ -92,8 +93,10 @@ void PlotsPanel::showEntry(const ResultEntry& entry,
         traceJob_.cancel();
         cell_.reset();
         current_.reset();
-        traces_->clearGraphs();
-        traces_->clearItems();
+        // A fresh, empty figure: the previous fit's title and axes must not stay over it.
+        resetPlot(traces_, entry.outcome ? tr("No traces: the fit was %1")
+                                               .arg(QString::fromLatin1(koopman::toString(entry.outcome->status)))
+                                         : QString(), 0);
         traces_->replot();
         cursor_->setText(entry.outcome ? tr("No traces: this fit kept no model (%1).")
                                              .arg(QString::fromLatin1(koopman::toString(entry.outcome->status)))
@@ -133,6 +136,7 @@ void PlotsPanel::startTraceJob() {
             auto traces = std::make_shared<TraceSet>(kw::computeTraces(*cell, *session, role));
             return [this, traces]() {
                 current_ = std::move(*traces);
+                cursor_->clear(); // an earlier "No traces" message is stale now
                 drawTraces();
                 ++tracesShown_;
                 emit tracesShown();
@@ -193,27 +197,7 @@ void PlotsPanel::showSweep(const koopman::SweepResult& result) {
     modelingBars_->replot();
     predictionBars_->replot();
 
-    // NRMSE over ρ (Table 8): one line per (basis, model), prediction NRMSE.
-    const auto rects = resetPlot(degree_, tr("Prediction NRMSE over the degree ρ"), 1);
-    std::map<std::string, std::pair<QVector<double>, QVector<double>>> lines;
-    for (const koopman::SweepCell& c : result.cells)
-        if (!c.baseline && c.delays == delays && c.outcome.test.nrmse) {
-            auto& line = lines[c.basis + " / " + c.model];
-            line.first << c.degree;
-            line.second << *c.outcome.test.nrmse;
-        }
-    int index = 0;
-    for (const auto& [name, line] : lines) {
-        auto* graph = degree_->addGraph(rects[0]->axis(QCPAxis::atBottom), rects[0]->axis(QCPAxis::atLeft));
-        graph->setData(line.first, line.second);
-        graph->setName(QString::fromStdString(name));
-        graph->setPen(QPen(seriesColor(index++), 1.5));
-        graph->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssCircle, 6));
-    }
-    rects[0]->axis(QCPAxis::atBottom)->setLabel(tr("degree ρ"));
-    rects[0]->axis(QCPAxis::atLeft)->setLabel(tr("prediction NRMSE"));
-    rects[0]->axis(QCPAxis::atBottom)->setRange(result.request.degreeFrom - 0.5, result.request.degreeTo + 0.5);
-    rects[0]->axis(QCPAxis::atLeft)->rescale();
+    fillDegreePlot(degree_, result, delays);
     degree_->replot();
 }
 

@@ -6,11 +6,14 @@
 
 namespace kw {
 
-QString exportPlot(QCustomPlot* plot, const QString& path, int width, int height) {
+QString exportPlot(QCustomPlot* plot, const QString& path, int width, int height, int dpi) {
+    if (dpi < 36 || dpi > 1200)
+        return QObject::tr("%1: a resolution of %2 dpi is outside 36 … 1200").arg(path).arg(dpi);
     const QString suffix = QFileInfo(path).suffix().toLower();
     bool ok = false;
     if (suffix == QLatin1String("png")) {
-        ok = plot->savePng(path, width, height);
+        ok = plot->savePng(path, width, height, double(dpi) / kScreenDpi, -1, dpi,
+                           QCP::ruDotsPerInch);
     } else if (suffix == QLatin1String("pdf")) {
         ok = plot->savePdf(path, width, height);
     } else if (suffix == QLatin1String("svg")) {

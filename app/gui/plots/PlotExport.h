@@ -5,8 +5,15 @@ class QCustomPlot;
 
 namespace kw {
 
-/// Saves a plot as PNG, PDF or SVG (by the file's suffix) at width x height. Returns an
-/// empty string on success, else a message naming the file.
-[[nodiscard]] QString exportPlot(QCustomPlot* plot, const QString& path, int width, int height);
+/// The resolution a plot on screen has: width x height logical pixels at this many dots per
+/// inch (Qt's logical DPI).
+inline constexpr int kScreenDpi = 96;
+
+/// Saves a plot as PNG, PDF or SVG (by the file's suffix) laid out at width x height logical
+/// pixels. A PNG is rendered at `dpi` (e.g. 300 for print: width·dpi/96 pixels wide, the
+/// resolution stored in the file); PDF and SVG are vector output. Returns an empty string
+/// on success, else a message naming the file.
+[[nodiscard]] QString exportPlot(QCustomPlot* plot, const QString& path, int width, int height,
+                                 int dpi = kScreenDpi);
 
 } // namespace kw

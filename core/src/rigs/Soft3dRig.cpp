@@ -129,12 +129,15 @@ std::array<double, 2> Soft3dRig::cameraTip(const std::array<double, 7>& x) const
 
 RigSample Soft3dRig::step(const Vector& duties) {
     const Soft3dParameters& q = parameters_;
-    const auto [duty, clamped] = rigvalidation::clampDuties(name(), duties, inputs_);
+    // Named, not a structured binding: the rates lambda below uses the duties, and a lambda
+    // may not capture a structured binding before C++20 (clang refuses it).
+    const auto clampedDuties = rigvalidation::clampDuties(name(), duties, inputs_);
+    const Vector& duty = clampedDuties.first;
 
     RigSample sample;
     sample.t = static_cast<double>(k_) * q.samplePeriod;
     sample.duties = duty;
-    sample.clamped = clamped;
+    sample.clamped = clampedDuties.second;
 
     // Measure sample k from the state at t_k ...
     const auto tip = cameraTip(x_);

@@ -39,9 +39,11 @@ function(kw_core_library name dir)
     install(TARGETS ${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
+# zlib (matio's own dependency): the .mat structure check inflates compressed variables.
+find_package(ZLIB REQUIRED)
 kw_core_library(koopman_data data prep
     PUBLIC_DEPS Eigen3::Eigen nlohmann_json::nlohmann_json
-    PRIVATE_DEPS PkgConfig::MATIO)
+    PRIVATE_DEPS PkgConfig::MATIO ZLIB::ZLIB)
 kw_core_library(koopman_lifting lifting PUBLIC_DEPS koopman_data)
 # The fit's dense kernels (Gram, cross products, eigen and Cholesky solves) run on Debian's
 # OpenBLAS, which picks the CPU's kernels at run time, and LAPACKE (models/Blas.cpp).

@@ -5,7 +5,7 @@
 set -euo pipefail
 packages=(build-essential cmake pkg-config git ccache
           qt6-base-dev qt6-serialport-dev qt6-svg-dev libqcustomplot-dev
-          libeigen3-dev nlohmann-json3-dev libmatio-dev libbenchmark-dev
+          libeigen3-dev nlohmann-json3-dev libmatio-dev zlib1g-dev libbenchmark-dev
           libopenblas-dev liblapacke-dev)
 if [[ "${1:-}" == "--firmware" ]]; then
     packages+=(gcc-avr avr-libc arduino-core-avr)

@@ -4,6 +4,8 @@
 #include "koopman/Error.h"
 #include "koopman/data/SessionIo.h"
 
+#include "MatStructureCheck.h"
+
 #include <matio.h>
 
 #include <cmath>
@@ -302,6 +304,7 @@ Session loadMatSession(const fs::path& path) {
     std::error_code ec;
     if (!fs::is_regular_file(path, ec))
         throw InputError(filePlace + "no such file");
+    detail::checkMatStructure(path); // before matio trusts a declared size
     lastMatioMessage.clear();
     std::unique_ptr<mat_t, MatCloser> mat(Mat_Open(path.string().c_str(), MAT_ACC_RDONLY));
     if (!mat)

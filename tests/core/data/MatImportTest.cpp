@@ -275,6 +275,26 @@ private slots:
         qDebug("%s", qPrintable(m));
         QVERIFY2(m.contains("text.mat"), qPrintable(m));
     }
+
+    void declaredSizesMustFitTheFile() {
+        // fuzz_mat's first find: a 1 KB v7 file whose cell declares ~1.9e9 elements. matio
+        // allocated 15 GB for it and read past the end for 37 s; it must be refused at once,
+        // before matio sees it, naming the file.
+        const fs::path file = kwtest::dataDir() / "bad" / "fuzz" / "mat" / "declared-15gb-cell.mat";
+        const QString m = kwtest::inputErrorOf([&] { (void)koopman::loadSession(file); });
+        QVERIFY2(m.contains("declared-15gb-cell.mat") && m.contains("damaged"), qPrintable(m));
+        // The same check passes every well-formed file: v6, v7 (compressed), struct arrays.
+        QTemporaryDir dir;
+        const fs::path good = matFile(dir, "good.mat", [](mat_t* mat) {
+            writeCellArray(mat, "train", {trial(40, 1.0), trial(30, 2.0)});
+            writeStructArray(mat, "val", {trial(20, 3.0)});
+        });
+        QCOMPARE(int(koopman::loadSession(good).runs.size()), 3);
+        // The fuzz seeds (Octave's v6 and compressed v7 files): two training runs, one test.
+        const fs::path seeds = kwtest::dataDir().parent_path() / "fuzz" / "corpus" / "mat";
+        for (const char* seed : {"cells-v6.mat", "cells-v7.mat", "structs.mat"})
+            QCOMPARE(int(koopman::loadSession(seeds / seed).runs.size()), 3);
+    }
 };
 
 QTEST_GUILESS_MAIN(MatImportTest)

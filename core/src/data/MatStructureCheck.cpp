@@ -1,0 +1,210 @@
+#include "MatStructureCheck.h"
+
+#include "koopman/Error.h"
+
+#include <zlib.h>
+
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <string_view>
+
+namespace koopman::detail {
+
+namespace {
+
+// MAT-file level 5 (MathWorks, "MAT-File Format", 2023): data types and array classes.
+constexpr std::uint32_t miINT8 = 1;
+constexpr std::uint32_t miMATRIX = 14;
+constexpr std::uint32_t miCOMPRESSED = 15;
+constexpr std::uint32_t mxCELL = 1;
+constexpr std::uint32_t mxSTRUCT = 2;
+constexpr std::uint32_t mxSPARSE = 5;
+
+struct Tag {
+    std::uint32_t type = 0;
+    std::uint64_t size = 0;   ///< bytes of data
+    std::size_t data = 0;     ///< offset of the data
+    std::size_t next = 0;     ///< offset of the element after this one (8-byte aligned)
+};
+
+class Walker {
+public:
+    Walker(std::string_view bytes, bool swap, std::string place)
+        : bytes_(bytes), swap_(swap), place_(std::move(place)) {}
+
+    /// The tag at `at`, or throws when it does not fit in [at, end).
+    Tag tagAt(std::size_t at, std::size_t end) const {
+        if (at + 8 > end)
+            fail("a data element is cut short");
+        const std::uint32_t first = u32(at);
+        Tag t;
+        if ((first >> 16) != 0) { // small data element: size and type in 4 bytes, data in 4
+            t.type = first & 0xffffu;
+            t.size = first >> 16;
+            t.data = at + 4;
+            t.next = at + 8;
+            if (t.size > 4)
+                fail("a small data element claims more than 4 bytes");
+            return t;
+        }
+        t.type = first;
+        t.size = u32(at + 4);
+        t.data = at + 8;
+        const std::uint64_t padded = t.type == miCOMPRESSED ? t.size : (t.size + 7) / 8 * 8;
+        if (t.size > end - t.data)
+            fail("a data element claims " + std::to_string(t.size) + " bytes where " +
+                 std::to_string(end - t.data) + " are left");
+        t.next = std::size_t(std::min<std::uint64_t>(t.data + padded, end));
+        return t;
+    }
+
+    /// Checks one miMATRIX element's content [begin, end): its declared element counts must
+    /// fit in the bytes it has, recursively for cells and structs.
+    void matrix(std::size_t begin, std::size_t end, int depth) const {
+        if (depth > kMaxDepth)
+            fail("arrays nested deeper than " + std::to_string(kMaxDepth));
+        if (begin == end)
+            return; // an empty matrix (allowed by the format)
+        const Tag flags = tagAt(begin, end);
+        if (flags.size < 8)
+            fail("an array without its flags");
+        const std::uint32_t cls = u32(flags.data) & 0xffu;
+        const std::uint32_t nzmax = u32(flags.data + 4);
+        const Tag dims = tagAt(flags.next, end);
+        std::uint64_t count = 1;
+        for (std::uint64_t i = 0; i + 4 <= dims.size; i += 4) {
+            const auto d = static_cast<std::int32_t>(u32(dims.data + std::size_t(i)));
+            if (d < 0)
+                fail("an array with a negative dimension");
+            count = count > (std::uint64_t(1) << 40) ? count : count * std::uint64_t(d);
+        }
+        const Tag name = tagAt(dims.next, end);
+        const std::size_t rest = name.next;
+        const std::uint64_t left = end - rest;
+        if (cls == mxCELL) {
+            if (count > left / 8)
+                fail(tooMany(count, left));
+            std::size_t at = rest;
+            for (std::uint64_t i = 0; i < count; ++i)
+                at = child(at, end, depth);
+        } else if (cls == mxSTRUCT) {
+            const Tag nameLength = tagAt(rest, end);
+            const Tag names = tagAt(nameLength.next, end);
+            const std::uint32_t length = nameLength.size >= 4 ? u32(nameLength.data) : 0;
+            const std::uint64_t fields = length > 0 ? names.size / length : 0;
+            const std::uint64_t all = fields > 0 && count > (std::uint64_t(1) << 40) / fields
+                                          ? (std::uint64_t(1) << 40)
+                                          : count * fields;
+            if (all > (end - names.next) / 8)
+                fail(tooMany(all, end - names.next));
+            std::size_t at = names.next;
+            for (std::uint64_t i = 0; i < all; ++i)
+                at = child(at, end, depth);
+        } else if (cls == mxSPARSE) {
+            if (nzmax > left)
+                fail(tooMany(nzmax, left));
+        } else if (rest < end) {
+            // Numeric and character arrays: at least one byte of data per element.
+            const Tag real = tagAt(rest, end);
+            if (count > real.size)
+                fail(tooMany(count, real.size));
+        } else if (count > 0) {
+            fail(tooMany(count, 0));
+        }
+    }
+
+    /// One element inside a cell or struct: an miMATRIX; returns where the next one starts.
+    std::size_t child(std::size_t at, std::size_t end, int depth) const {
+        const Tag t = tagAt(at, end);
+        if (t.type != miMATRIX)
+            fail("an element of a cell or struct array is not an array");
+        matrix(t.data, std::size_t(t.data + t.size), depth + 1);
+        return t.next;
+    }
+
+    [[noreturn]] void fail(const std::string& why) const {
+        throw InputError(place_ + why + ": the file is damaged");
+    }
+
+private:
+    static constexpr int kMaxDepth = 32;
+
+    static std::string tooMany(std::uint64_t count, std::uint64_t bytes) {
+        return "an array declares " + std::to_string(count) + " elements in " +
+               std::to_string(bytes) + " bytes";
+    }
+
+    std::uint32_t u32(std::size_t at) const {
+        std::uint32_t v = 0;
+        std::memcpy(&v, bytes_.data() + at, 4);
+        return swap_ ? __builtin_bswap32(v) : v;
+    }
+
+    std::string_view bytes_;
+    bool swap_;
+    std::string place_;
+};
+
+/// The inflated bytes of a compressed variable, at most `limit` of them.
+std::string inflated(std::string_view compressed, std::size_t limit, const std::string& place) {
+    z_stream z{};
+    if (inflateInit(&z) != Z_OK)
+        throw InputError(place + "zlib could not start");
+    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(compressed.data()));
+    z.avail_in = static_cast<uInt>(compressed.size());
+    std::string out;
+    char buffer[1 << 16];
+    int status = Z_OK;
+    while (status == Z_OK) {
+        z.next_out = reinterpret_cast<Bytef*>(buffer);
+        z.avail_out = sizeof buffer;
+        status = inflate(&z, Z_NO_FLUSH);
+        out.append(buffer, sizeof buffer - z.avail_out);
+        if (out.size() > limit) {
+            inflateEnd(&z);
+            throw InputError(place + "a compressed variable inflates to more than " +
+                             std::to_string(limit >> 20) + " MiB");
+        }
+        if (status == Z_BUF_ERROR && z.avail_in == 0)
+            break; // a cut stream: what was inflated is checked, matio reports the rest
+    }
+    inflateEnd(&z);
+    return out;
+}
+
+} // namespace
+
+void checkMatStructure(const std::filesystem::path& file, std::size_t inflateLimit) {
+    const std::string place = file.generic_string() + ": ";
+    std::ifstream in(file, std::ios::binary);
+    const std::string bytes{std::istreambuf_iterator<char>(in), {}};
+    if (bytes.size() < 128)
+        return; // not level 5: matio says what it is
+    const std::string_view endian(bytes.data() + 126, 2);
+    if (endian != "IM" && endian != "MI")
+        return; // v4 or HDF5-based v7.3: not this format
+    const bool swap = endian == "MI";
+    Walker top(bytes, swap, place);
+    for (std::size_t at = 128; at + 8 <= bytes.size();) {
+        const Tag t = top.tagAt(at, bytes.size());
+        if (t.type == miCOMPRESSED) {
+            const std::string inner = inflated(std::string_view(bytes).substr(t.data, t.size),
+                                               inflateLimit, place);
+            Walker walker(inner, swap, place);
+            if (inner.size() >= 8) {
+                const Tag m = walker.tagAt(0, inner.size());
+                if (m.type == miMATRIX)
+                    walker.matrix(m.data, std::size_t(m.data + m.size), 0);
+            }
+        } else if (t.type == miMATRIX) {
+            top.matrix(t.data, std::size_t(t.data + t.size), 0);
+        }
+        at = t.next;
+    }
+    (void)miINT8;
+}
+
+} // namespace koopman::detail

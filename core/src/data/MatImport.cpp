@@ -5,6 +5,8 @@
 #include "koopman/data/SafeInput.h"
 #include "koopman/data/SessionIo.h"
 
+#include "MatStructureCheck.h"
+
 #include <matio.h>
 
 #include <cmath>
@@ -305,6 +307,7 @@ Session loadMatSession(const fs::path& path) {
         throw InputError(filePlace + "no such file");
     // libmatio opens the file itself: a FIFO would block it, /dev/zero feed it forever.
     requireRegularFile(path, kMaxRunFileBytes, path.generic_string());
+    detail::checkMatStructure(path); // before matio trusts a declared size
     lastMatioMessage.clear();
     std::unique_ptr<mat_t, MatCloser> mat(Mat_Open(path.string().c_str(), MAT_ACC_RDONLY));
     if (!mat)

@@ -4,7 +4,9 @@
 # Builds the core-only clang preset `fuzz` (ASan + UBSan + libFuzzer), then runs each target
 # on a scratch copy of its committed seed corpus (tests/fuzz/corpus/<name>/), so the
 # committed corpus stays small and reviewed. A crash, sanitizer report, leak or hang
-# (-timeout) fails the run; the input is left in build/fuzz/findings/<target>/ — turn it
+# (-timeout=10 s per input), or more than 2 GiB resident fails the run (one allocation of up
+# to 8 GiB that libmatio reserves from a declared size but never touches is not a finding:
+# the resident limit catches the ones that are used); the input is left in build/fuzz/findings/<target>/ — turn it
 # into a file in tests/data/bad/ and a regression test.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -18,8 +20,12 @@ for target in csv session mat model frames; do
     rm -rf "$work" && mkdir -p "$work" "$findings"
     cp tests/fuzz/corpus/$target/* "$work"/
     echo "== fuzz_$target: ${seconds} s from $(ls tests/fuzz/corpus/$target | wc -l) seeds"
-    if ! ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-        build/fuzz/bin/fuzz_$target -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    # libmatio reserves from a file's declared sizes and copes with a refused reservation, as
+    # the kernel refuses a 100 GB one in real use: for the .mat target ASan returns null too.
+    asan=detect_leaks=1:abort_on_error=1
+    [[ $target == mat ]] && asan=$asan:allocator_may_return_null=1
+    if ! ASAN_OPTIONS=$asan UBSAN_OPTIONS=print_stacktrace=1 \
+        build/fuzz/bin/fuzz_$target -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=8192 \
             -max_len=65536 -print_final_stats=1 -artifact_prefix="$findings/" "$work" \
             > "build/fuzz/$target.log" 2>&1; then
         echo "fuzz_$target FAILED: the input is in $findings/; the log is build/fuzz/$target.log" >&2

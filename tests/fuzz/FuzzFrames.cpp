@@ -1,7 +1,8 @@
 // The rig protocol from the host's side (PROTOCOL.md): bytes cut into chunks at arbitrary
 // places, framed and CRC-checked by FrameParser, a handshake collected from them, and every
-// sample split against the rig's channel table and sequenced by its k. Nothing here may
-// throw: a rig's bytes are counted as malformed, never trusted.
+// sample split against the rig's channel table and sequenced by its k. The parser and the
+// sequencer never throw (a rig's bytes are counted as malformed, never trusted); the
+// handshake refuses a rig it can not record from with an InputError, which ends the run.
 #include "FuzzSupport.h"
 
 #include "koopman/protocol/FrameParser.h"
@@ -15,17 +16,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     koopman::protocol::SampleSequencer sequencer;
     // The first byte picks the chunk length, so that lines arrive in pieces.
     const std::size_t chunk = size > 0 ? 1 + data[0] % 64 : 1;
-    for (std::size_t at = 0; at < bytes.size(); at += chunk)
-        for (const auto& message : parser.feed(bytes.substr(at, chunk), double(at))) {
-            if (!handshake.complete()) {
-                handshake.accept(message);
-                continue;
+    return kwfuzz::expectOnlyDocumentedErrors([&] {
+        for (std::size_t at = 0; at < bytes.size(); at += chunk)
+            for (const auto& message : parser.feed(bytes.substr(at, chunk), double(at))) {
+                if (!handshake.complete()) {
+                    handshake.accept(message);
+                    continue;
+                }
+                koopman::protocol::SampleValues values;
+                if (message.kind == koopman::protocol::MessageKind::Sample &&
+                    koopman::protocol::splitSample(handshake.description(), message, values))
+                    (void)sequencer.next(message.k);
             }
-            koopman::protocol::SampleValues values;
-            if (message.kind == koopman::protocol::MessageKind::Sample &&
-                koopman::protocol::splitSample(handshake.description(), message, values))
-                (void)sequencer.next(message.k);
-        }
-    (void)parser.counts();
-    return 0;
+        (void)parser.counts();
+    });
 }

@@ -16,6 +16,7 @@ namespace fs = std::filesystem;
 using koopman::RecordingCounts;
 using koopman::RecordingSource;
 using koopman::RecordingStore;
+using koopman::checkRecordingRunName;
 
 namespace {
 
@@ -203,6 +204,119 @@ private slots:
         // The refusals touched nothing: one run, still there.
         QCOMPARE(koopman::loadSession(folder).runs.size(), std::size_t(1));
         QVERIFY(!fs::exists(folder / "runs" / "r2.csv"));
+    }
+
+    // Issue 12: two recorders on one session each rewrote session.json from their own copy, so
+    // one run was left `complete: false, received: 0` (or lost) every time. Interleaved here
+    // in the order that lost it: A starts, B starts, A updates and ends, B ends.
+    void twoRecordersOnOneSessionKeepEachOthersRuns() {
+        QTemporaryDir dir;
+        const fs::path folder = fs::path(dir.path().toStdString()) / "arm";
+        const std::vector<Sample> samples = awkwardSamples();
+        RecordingStore a(folder, "a", koopman::RunRole::Train, twoInputRig(), "now");
+        RecordingStore b(folder, "b", koopman::RunRole::Test, twoInputRig(), "now");
+        QVERIFY(a.createdSession());
+        QVERIFY(!b.createdSession());
+        for (std::size_t i = 0; i < samples.size(); ++i) {
+            a.appendRow(samples[i].t, samples[i].u, samples[i].y, samples[i].aux);
+            if (i < 7)
+                b.appendRow(samples[i].t, samples[i].u, samples[i].y, samples[i].aux);
+        }
+        a.update({3}, RecordingCounts{12, 1, 0, 0});
+        b.update({}, RecordingCounts{7, 0, 0, 0});
+        a.finish(true, {3}, RecordingCounts{12, 1, 0, 0});
+        b.finish(true, {}, RecordingCounts{7, 0, 0, 0});
+        const koopman::Session s = koopman::loadSession(folder);
+        QCOMPARE(s.runs.size(), std::size_t(2));
+        QCOMPARE(s.runs[0].name, std::string("a"));
+        QCOMPARE(s.runs[1].name, std::string("b"));
+        QCOMPARE(s.runs[0].samples(), koopman::Index(12));
+        QCOMPARE(s.runs[1].samples(), koopman::Index(7));
+        QCOMPARE(s.runs[0].gaps, std::vector<std::size_t>{3});
+        QVERIFY(s.runs[1].role == koopman::RunRole::Test);
+        for (const auto& [run, received] : {std::pair{0, 12}, std::pair{1, 7}}) {
+            const nlohmann::json& rec = s.runs[static_cast<std::size_t>(run)].extra["recording"];
+            QCOMPARE(rec["complete"].get<bool>(), true);
+            QCOMPARE(rec["received"].get<int>(), received);
+            QCOMPARE(rec["on_disk"].get<int>(), received);
+        }
+        // Keys someone else added meanwhile survive the merge.
+        {
+            nlohmann::json j = nlohmann::json::parse(readAll(folder / "session.json"));
+            j["note"] = "added by hand";
+            std::ofstream(folder / "session.json") << j.dump(2);
+        }
+        RecordingStore c(folder, "c", koopman::RunRole::Train, twoInputRig(), "now");
+        c.finish(false, {}, RecordingCounts{}, "stopped before the first sample");
+        const nlohmann::json j = nlohmann::json::parse(readAll(folder / "session.json"));
+        QCOMPARE(j["note"].get<std::string>(), std::string("added by hand"));
+        QCOMPARE(j["runs"].size(), std::size_t(3));
+        QCOMPARE(j["runs"][2]["recording"]["reason"].get<std::string>(),
+                 std::string("stopped before the first sample"));
+    }
+
+    // Issue 12: `record` wrote its CSV through a runs/ symlink that leaves the session folder.
+    void runsFolderLinkedOutsideIsRefused() {
+        QTemporaryDir dir;
+        const fs::path root(dir.path().toStdString());
+        const fs::path folder = root / "arm";
+        { RecordingStore first(folder, "r1", koopman::RunRole::Train, twoInputRig(), "now"); }
+        fs::create_directory(root / "elsewhere");
+        fs::rename(folder / "runs" / "r1.csv", root / "elsewhere" / "r1.csv");
+        fs::remove(folder / "runs");
+        fs::create_directory_symlink(root / "elsewhere", folder / "runs");
+        const std::string before = readAll(folder / "session.json");
+        try {
+            RecordingStore store(folder, "r2", koopman::RunRole::Train, twoInputRig(), "now");
+            QFAIL("recorded through a runs/ link outside the session");
+        } catch (const koopman::InputError& e) {
+            const std::string what = e.what();
+            QVERIFY2(what.find("outside the session folder") != std::string::npos, e.what());
+            QVERIFY2(what.find((folder / "runs").generic_string()) != std::string::npos, e.what());
+        }
+        QVERIFY(!fs::exists(root / "elsewhere" / "r2.csv"));
+        QCOMPARE(readAll(folder / "session.json"), before);
+        // A link that stays inside the folder is fine.
+        fs::remove(folder / "runs");
+        fs::create_directory(folder / "data");
+        fs::create_directory_symlink("data", folder / "runs");
+        RecordingStore inside(folder, "r3", koopman::RunRole::Train, twoInputRig(), "now");
+        QVERIFY(fs::exists(folder / "data" / "r3.csv"));
+    }
+
+    // Issue 12: a 10,000-character run name gave a raw `filesystem error` and left an empty
+    // folder. Refused by name; a store that fails leaves no folder or file it made.
+    void badRunNameOrFailureLeavesNothingBehind() {
+        QTemporaryDir dir;
+        const fs::path root(dir.path().toStdString());
+        for (const std::string& name : {std::string(10000, 'x'), std::string("tab\there"),
+                                        std::string(101, 'y')}) {
+            try {
+                checkRecordingRunName(name);
+                QFAIL("accepted a bad run name");
+            } catch (const koopman::InputError& e) {
+                const std::string what = e.what();
+                QVERIFY2(what.size() < 200, e.what());
+                QVERIFY2(what.find('\t') == std::string::npos, e.what());
+            }
+            QVERIFY_THROWS_EXCEPTION(koopman::InputError,
+                                     RecordingStore(root / "new" / "deeper", name,
+                                                    koopman::RunRole::Train, twoInputRig(), "now"));
+        }
+        koopman::checkRecordingRunName(std::string(100, 'z'));
+        QVERIFY(!fs::exists(root / "new"));
+        // A failure after the first folders were made (a folder name too long for the file
+        // system, ENAMETOOLONG): what was made is removed again, the message names the folder.
+        const fs::path tooLong = root / "made" / std::string(300, 'n') / "s";
+        try {
+            RecordingStore store(tooLong, "r", koopman::RunRole::Train, twoInputRig(), "now");
+            QFAIL("created a folder with a 300-character name");
+        } catch (const koopman::InputError& e) {
+            QVERIFY2(std::string(e.what()).find("can not create the session folder") !=
+                         std::string::npos,
+                     e.what());
+        }
+        QVERIFY(!fs::exists(root / "made"));
     }
 
     void rowOfTheWrongWidthIsAProgrammingError() {

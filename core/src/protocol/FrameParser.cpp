@@ -57,6 +57,9 @@ bool parseNumbers(const std::vector<std::string>& fields, std::size_t from,
     return true;
 }
 
+// The form of a RIG line: every key present, each value of its type. What the values mean
+// (protocol version, ts, channel counts) is the handshake's to check (HandshakeCollector), so
+// that a rig announcing ts=0 or proto=2 is refused with that reason, not dropped as noise.
 bool parseRig(const std::vector<std::string>& fields, RigIdentity& rig) {
     bool proto = false, name = false, ts = false, inputs = false, pressures = false,
          outputs = false;
@@ -67,17 +70,17 @@ bool parseRig(const std::vector<std::string>& fields, RigIdentity& rig) {
         const std::string key = fields[i].substr(0, eq);
         const std::string value = fields[i].substr(eq + 1);
         if (key == "proto")
-            proto = parseInt(value, rig.proto) && rig.proto >= 1;
+            proto = parseInt(value, rig.proto);
         else if (key == "name")
             name = !value.empty() && (rig.name = value, true);
         else if (key == "ts")
-            ts = parseDouble(value, rig.samplePeriod) && rig.samplePeriod > 0.0;
+            ts = parseDouble(value, rig.samplePeriod);
         else if (key == "inputs")
-            inputs = parseInt(value, rig.inputs) && rig.inputs >= 1;
+            inputs = parseInt(value, rig.inputs);
         else if (key == "pressures")
-            pressures = parseInt(value, rig.pressures) && rig.pressures >= 0;
+            pressures = parseInt(value, rig.pressures);
         else if (key == "outputs")
-            outputs = parseInt(value, rig.outputs) && rig.outputs >= 1;
+            outputs = parseInt(value, rig.outputs);
         // Keys a newer rig adds are ignored (PROTOCOL.md: extend, never change).
     }
     return proto && name && ts && inputs && pressures && outputs;
@@ -96,8 +99,9 @@ bool parseChannel(const std::vector<std::string>& fields, ChannelLine& ch) {
         return false;
     ch.name = fields[3];
     ch.unit = fields[4];
-    return parseInt(fields[2], ch.index) && ch.index >= 1 && parseDouble(fields[5], ch.min) &&
-           parseDouble(fields[6], ch.max) && ch.min <= ch.max;
+    // Index order, names and MIN <= MAX are the handshake's to check (HandshakeCollector).
+    return parseInt(fields[2], ch.index) && parseDouble(fields[5], ch.min) &&
+           parseDouble(fields[6], ch.max);
 }
 
 // Fills the kind-specific members from the fields; false: bad arguments.

@@ -63,6 +63,35 @@ private slots:
         QVERIFY_THROWS_EXCEPTION(koopman::InputError, h.accept(parsed("CH out 1 a deg 0 1")));
     }
 
+    // Issue 12: ts=0 and MIN > MAX were dropped as malformed lines ("no rig answered HELLO"),
+    // proto=2 and channel names the session can not hold were accepted.
+    void badIdentityOrChannelIsRefusedWithItsReason() {
+        const auto refusal = [](const std::vector<std::string>& lines) -> std::string {
+            HandshakeCollector h;
+            try {
+                for (const std::string& l : lines)
+                    h.accept(parsed(l));
+            } catch (const koopman::InputError& e) {
+                return e.what();
+            }
+            return "accepted";
+        };
+        const std::string rig = "RIG proto=1 name=r ts=0.1 inputs=1 pressures=0 outputs=1";
+        QVERIFY(refusal({"RIG proto=2 name=r ts=0.1 inputs=1 pressures=0 outputs=1"})
+                    .find("protocol version 2") != std::string::npos);
+        QVERIFY(refusal({"RIG proto=1 name=r ts=0 inputs=1 pressures=0 outputs=1"})
+                    .find("not a plausible sample period") != std::string::npos);
+        QVERIFY(refusal({"RIG proto=1 name=r ts=0.0001 inputs=1 pressures=0 outputs=1"})
+                    .find("not a plausible sample period") != std::string::npos);
+        QVERIFY(refusal({rig, "CH in 1 d counts 2 1"}).find("MIN 2") != std::string::npos);
+        QVERIFY(refusal({rig, "CH in 1 d counts 0 1", "CH out 1 d deg 0 1"})
+                    .find("like channel in 1") != std::string::npos);
+        QVERIFY(refusal({rig, "CH in 1 t counts 0 1"}).find("named 't'") != std::string::npos);
+        QVERIFY(refusal({rig, "CH in 1 a,b counts 0 1"}).find("'a,b'") != std::string::npos);
+        QCOMPARE(refusal({rig, "CH in 1 d counts 0 1", "CH out 1 y deg 0 1", "READY"}),
+                 std::string("accepted"));
+    }
+
     void sequencerCountsGapsAndDuplicates() {
         SampleSequencer s;
         const std::vector<std::uint32_t> ks{0, 1, 2, 5, 5, 3, 6, 9};

@@ -8,6 +8,14 @@
 
 namespace koopman::protocol {
 
+/// The protocol version this host speaks (`HELLO 1`); a rig must answer `proto=1`.
+inline constexpr int kProtocolVersion = 1;
+/// The sample periods (`ts`, s) a recording accepts: 1 kHz down to one sample in 10 s.
+inline constexpr double kMinSamplePeriod = 0.001;
+inline constexpr double kMaxSamplePeriod = 10.0;
+/// Most channels (in + p + out) a rig may announce: an S line of them fits in 255 bytes.
+inline constexpr int kMaxChannels = 100;
+
 /// What `RIG`, the `CH` lines and `READY` told the host.
 struct RigDescription {
     RigIdentity identity;
@@ -35,9 +43,14 @@ struct SampleValues {
 /// @brief Collects the handshake (`RIG`, `CH` …, `READY`) into a RigDescription.
 ///
 /// A `RIG` line (re)starts it; `CH` lines before any `RIG` are ignored (left over from an
-/// earlier exchange). `READY` with a channel table that does not match the `RIG` counts, or a
-/// `CH` line out of order (inputs, then pressures, then outputs, each counting from 1), throws
-/// koopman::InputError naming the line.
+/// earlier exchange). Throws koopman::InputError ("rig handshake: <why>: <line>", the line's
+/// non-printable bytes shown as \xNN) for: a `RIG` line whose proto is not kProtocolVersion,
+/// whose ts is outside kMinSamplePeriod…kMaxSamplePeriod, whose name is not printable ASCII,
+/// with inputs < 1, outputs < 1, pressures < 0 or more than kMaxChannels channels; a `CH`
+/// line out of order (inputs, then pressures, then outputs, each counting from 1), whose name
+/// is not printable ASCII, holds ',' or '"', is `t` or repeats another channel's, whose unit
+/// is not printable ASCII, or whose MIN is above its MAX; `READY` with a channel table that
+/// does not match the `RIG` counts.
 class HandshakeCollector {
 public:
     /// Feeds one message of any kind; true once `READY` completed the description.

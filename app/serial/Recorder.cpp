@@ -6,6 +6,7 @@
 #include <QDateTime>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace kw::serial {
@@ -15,6 +16,26 @@ namespace proto = koopman::protocol;
 namespace {
 QByteArray bytesOf(const std::string& line) {
     return QByteArray::fromStdString(line);
+}
+
+// A line from the rig as a message shows it: printable ASCII, other bytes as \xNN, short.
+std::string shownLine(const std::string& line) {
+    std::string out = "'";
+    for (const char c : line) {
+        if (out.size() > 80) {
+            out += "...";
+            break;
+        }
+        const auto b = static_cast<unsigned char>(c);
+        if (b >= 0x20 && b < 0x7f) {
+            out += c;
+        } else {
+            char hex[8];
+            std::snprintf(hex, sizeof hex, "\\x%02X", b);
+            out += hex;
+        }
+    }
+    return out + "'";
 }
 
 QVector<double> qvector(const std::vector<double>& v) {
@@ -92,6 +113,13 @@ void Recorder::start() {
         end(false, "record: --duration must be a positive number of seconds");
         return;
     }
+    // Before the rig is woken: a name that can not be a run file ends here, with nothing made.
+    try {
+        koopman::checkRecordingRunName(plan_.run);
+    } catch (const std::exception& e) {
+        end(false, e.what());
+        return;
+    }
     if (state_ == State::Ready) {
         beginRun();
         return;
@@ -111,8 +139,14 @@ void Recorder::onHelloTimer() {
     if (state_ != State::Handshake)
         return;
     if (helloSent_ >= plan_.helloAttempts) {
-        end(false, "no rig answered HELLO on " + transport_->name().toStdString() + " within " +
-                       std::to_string(plan_.helloAttempts) + " s");
+        std::string reason = "no rig answered HELLO on " + transport_->name().toStdString() +
+                             " within " + std::to_string(plan_.helloAttempts) + " s";
+        // A rig that did answer, with lines this host could not read, is named as such.
+        if (const auto& rejected = parser_.lastRejected())
+            reason += " (" + std::to_string(parser_.counts().malformed) +
+                      " lines rejected, the last one: " + shownLine(rejected->first) + ", " +
+                      proto::describe(rejected->second) + ")";
+        end(false, reason);
         return;
     }
     ++helloSent_;
@@ -221,12 +255,56 @@ void Recorder::sendUpdate(std::uint32_t k) {
         bytesOf(proto::updateLine(k, std::vector<double>(u.data(), u.data() + u.size()))));
 }
 
+bool Recorder::plausible(const proto::Message& m) {
+    // The sample stream must be one the session can hold: the rig's time strictly increasing,
+    // its sample index moving as its clock does. Anything else ends the run here, before the
+    // sample is written: what is on disk stays a valid run.
+    const std::string at = "sample k=" + std::to_string(m.k) + " t_ms=" + proto::formatNumber(m.tMs);
+    if (sequencer_.rows() == 0) {
+        if (m.k >= outcome_.plannedSamples) {
+            end(false, at + ": the first sample's index is beyond the " +
+                           std::to_string(outcome_.plannedSamples) +
+                           " planned samples (a rig starts at k=0): the rig's sample index is "
+                           "not plausible");
+            return false;
+        }
+        return true;
+    }
+    if (m.k < sequencer_.expected())
+        return true; // a duplicate: counted, not recorded
+    const double t = m.tMs / 1000.0;
+    if (!(t > lastT_)) {
+        end(false, at + ": the rig's clock " +
+                       std::string(t == lastT_ ? "repeats" : "goes backwards") +
+                       " (sample k=" + std::to_string(lastK_) +
+                       " had t_ms=" + proto::formatNumber(lastTms_) +
+                       "); rig time must increase strictly");
+        return false;
+    }
+    const std::uint64_t step = static_cast<std::uint64_t>(m.k) - lastK_;
+    if (step > 1) {
+        // A gap of dropped samples: the rig's clock must have moved on by about as many periods.
+        const double periods = (m.tMs - lastTms_) / (rig_.identity.samplePeriod * 1000.0);
+        if (std::abs(periods - static_cast<double>(step)) > 1.0 + 0.1 * static_cast<double>(step)) {
+            end(false, at + ": the index jumps " + std::to_string(step) +
+                           " samples ahead of k=" + std::to_string(lastK_) +
+                           " while the rig's clock moved " +
+                           proto::formatNumber(std::round(periods * 10.0) / 10.0) +
+                           " sample periods: the rig's sample index is not plausible");
+            return false;
+        }
+    }
+    return true;
+}
+
 void Recorder::recordSample(const proto::Message& m) {
     proto::SampleValues values;
     if (!proto::splitSample(rig_, m, values)) {
         ++badSamples_;
         return;
     }
+    if (!plausible(m))
+        return;
     if (m.k >= outcome_.plannedSamples) {
         // Past the plan: the last planned samples were lost, or STOP is on its way.
         if (state_ == State::Recording)
@@ -238,9 +316,19 @@ void Recorder::recordSample(const proto::Message& m) {
     const std::size_t gapsBefore = sequencer_.gaps().size();
     if (sequencer_.next(m.k) == proto::SampleVerdict::Duplicate)
         return;
-    store_->appendRow(m.tMs / 1000.0, values.duties, values.outputs, values.pressures);
-    if (sequencer_.gaps().size() != gapsBefore)
-        store_->update(sequencer_.gaps(), counts()); // a crash keeps the gap on record
+    lastK_ = m.k;
+    lastTms_ = m.tMs;
+    lastT_ = m.tMs / 1000.0;
+    try {
+        store_->appendRow(m.tMs / 1000.0, values.duties, values.outputs, values.pressures);
+        if (sequencer_.gaps().size() != gapsBefore)
+            store_->update(sequencer_.gaps(), counts()); // a crash keeps the gap on record
+    } catch (const std::exception& e) {
+        // The first failed write ends the run: the rig is made safe, the entry says what is on
+        // disk and why.
+        end(false, e.what());
+        return;
+    }
     emit sampleRecorded(sequencer_.rows() - 1, m.tMs / 1000.0, qvector(values.duties),
                         qvector(values.pressures), qvector(values.outputs));
     if (m.k + 1 < outcome_.plannedSamples)
@@ -313,12 +401,17 @@ void Recorder::end(bool complete, const std::string& reason) {
     outcome_.counts = counts();
     outcome_.gaps = sequencer_.gaps();
     if (hadRun) {
+        const bool writeFailed = store_->failed();
         try {
-            store_->finish(outcome_.complete, outcome_.gaps, outcome_.counts);
+            store_->finish(outcome_.complete, outcome_.gaps, outcome_.counts,
+                           outcome_.complete ? std::string() : outcome_.reason);
         } catch (const std::exception& e) {
             outcome_.complete = false;
-            outcome_.reason += std::string("; and session.json could not be written: ") + e.what();
+            outcome_.reason += std::string("; and the run could not be finished: ") + e.what();
         }
+        if (store_->failed() && !writeFailed)
+            outcome_.complete = false; // the last sync failed: finish() said so in the entry
+        outcome_.onDisk = store_->rowsWritten();
         store_.reset();
     }
     emit finished(outcome_.complete, QString::fromStdString(outcome_.reason));

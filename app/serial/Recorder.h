@@ -47,6 +47,7 @@ struct RecordingOutcome {
     bool runCreated = false; ///< a run entry exists in session.json (kept even when incomplete)
     std::string reason;      ///< why it ended, one line
     koopman::RecordingCounts counts;
+    std::size_t onDisk = 0; ///< rows safely in the run's CSV (received minus a failed write)
     std::vector<std::size_t> gaps;
     std::size_t plannedSamples = 0;
     std::size_t stalls = 0;        ///< times no S came for 3 sample periods
@@ -63,7 +64,10 @@ struct RecordingOutcome {
 /// the run entry (complete: false) → `U 0` → `START` → for each `S k`: record it (or count it as
 /// duplicate / dropped), send `U k+1` computed at t = (k+1)·ts → after the planned samples
 /// `STOP`. Every way out sends `SAFE` while the link is open, closes it, and finishes the run
-/// entry with its counts. Received bytes are parsed one line at a time, so what the run counts
+/// entry with its counts. The run name is checked before the link is opened; the handshake
+/// (names, ranges, protocol version, ts) and the sample stream (rig time strictly increasing,
+/// plausible k) are checked as they arrive, and the first failed write of the run ends it: each
+/// ends the run with its reason, keeping every sample already on disk (docs/protocol.md). Received bytes are parsed one line at a time, so what the run counts
 /// never depends on how the transport cut them.
 class Recorder : public QObject {
     Q_OBJECT
@@ -126,6 +130,9 @@ private:
     void handle(const koopman::protocol::Message& message);
     void beginRun();
     void recordSample(const koopman::protocol::Message& message);
+    /// Checks a new sample against the last recorded one (time strictly increasing, index
+    /// moving with the rig's clock); ends the run with the reason and returns false if not.
+    bool plausible(const koopman::protocol::Message& message);
     void sendUpdate(std::uint32_t k);
     void requestStop();
     void end(bool complete, const std::string& reason);
@@ -148,6 +155,9 @@ private:
     std::size_t malformedAtStart_ = 0;
     std::size_t badSamples_ = 0; ///< S lines with a valid CRC but the wrong number of values
     double lastSampleAt_ = 0.0;
+    std::uint64_t lastK_ = 0; ///< the last recorded sample: its k, t_ms and t
+    double lastTms_ = 0.0;
+    double lastT_ = 0.0;
     bool stallReported_ = false;
     RecordingOutcome outcome_;
 };

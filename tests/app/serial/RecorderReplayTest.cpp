@@ -19,6 +19,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include <sys/mount.h>
+#include <unistd.h>
+
 using koopman::protocol::Message;
 using koopman::protocol::MessageKind;
 using kwtest::RigStream;
@@ -34,16 +37,19 @@ struct Replay {
     kw::serial::RecordingOutcome outcome;
     QByteArray written;
     std::string folder;
+    std::string sessionFolder; ///< where to record; empty: <dir>/session
+    std::string runName = "replayed";
 
     bool run(const RigStream& stream, double duration, kw::serial::ReplayOptions options = {},
              double silenceLimit = 5.0) {
         const QString file = dir.filePath(QStringLiteral("rig.bytes"));
         if (!stream.save(file))
             return false;
-        folder = dir.filePath(QStringLiteral("session")).toStdString();
+        folder = sessionFolder.empty() ? dir.filePath(QStringLiteral("session")).toStdString()
+                                       : sessionFolder;
         kw::serial::RecordingPlan plan;
         plan.session = folder;
-        plan.run = "replayed";
+        plan.run = runName;
         plan.duration = duration;
         plan.transition = kTransition;
         plan.seed = kSeed;
@@ -122,6 +128,27 @@ void checkCommands(const Replay& r, const std::vector<Message>& rows, std::size_
         QCOMPARE(updates[i].values.size(), std::size_t(1));
         QCOMPARE(updates[i].values[0], excitation.value(0, double(expected[i]) * 0.1));
     }
+}
+
+/// A bad stream ended the run: incomplete, its reason says `words`, the samples before the
+/// fault are the run (on disk, in session.json's counts), the session opens, and the rig was
+/// told SAFE at the end.
+void checkEndedBadly(const Replay& r, const RigStream& stream, std::size_t kept,
+                     const std::string& words) {
+    QVERIFY(!r.outcome.complete);
+    QVERIFY(r.outcome.runCreated);
+    QVERIFY2(r.outcome.reason.find(words) != std::string::npos, r.outcome.reason.c_str());
+    QCOMPARE(r.outcome.counts.received, kept);
+    QCOMPARE(r.outcome.onDisk, kept);
+    const std::vector<Message> rows(stream.sent().begin(),
+                                    stream.sent().begin() + static_cast<std::ptrdiff_t>(kept));
+    checkSession(r, rows, {});
+    const nlohmann::json rec = r.recording();
+    QCOMPARE(rec["complete"].get<bool>(), false);
+    QCOMPARE(rec["received"].get<std::size_t>(), kept);
+    QCOMPARE(rec["on_disk"].get<std::size_t>(), kept);
+    QCOMPARE(rec["reason"].get<std::string>(), r.outcome.reason);
+    QVERIFY(kwtest::hostLines(r.written).back().kind == MessageKind::Safe);
 }
 
 /// The ways a stream is cut: all at once, 7 bytes every 2 ms, byte by byte.
@@ -274,6 +301,176 @@ private slots:
         QFile f(options.writtenPath);
         QVERIFY(f.open(QIODevice::ReadOnly));
         QCOMPARE(f.readAll(), r.written);
+    }
+
+    // Issue 12: a rig clock that repeats or goes backwards was recorded "complete", and the
+    // loader then refused the whole session.
+    void clockThatGoesBackwardsEndsTheRun() {
+        RigStream stream;
+        stream.handshake().samples(0, 10).sampleAt(10, 500).samples(11, 20).stopped();
+        for (const kw::serial::ReplayOptions& cut : cuts()) {
+            Replay r;
+            QVERIFY(r.run(stream, 2.0, cut));
+            checkEndedBadly(r, stream, 10, "sample k=10 t_ms=500: the rig's clock goes backwards");
+        }
+    }
+
+    void clockThatRepeatsEndsTheRun() {
+        RigStream stream;
+        stream.handshake().samples(0, 10).sampleAt(10, 900).samples(11, 20).stopped();
+        Replay r;
+        QVERIFY(r.run(stream, 2.0));
+        checkEndedBadly(r, stream, 10, "the rig's clock repeats (sample k=9 had t_ms=900)");
+    }
+
+    // Issue 12: a CRC-valid jump to k = 4294967295 ended the run at once as "complete: 50 of
+    // 200", exit 0.
+    void implausibleIndexJumpEndsTheRun() {
+        RigStream stream;
+        stream.handshake().samples(0, 50).sampleAt(4294967295u, 5000).samples(51, 60).stopped();
+        Replay r;
+        QVERIFY(r.run(stream, 20.0)); // 200 planned
+        checkEndedBadly(r, stream, 50, "the rig's sample index is not plausible");
+        QVERIFY2(r.outcome.reason.find("jumps 4294967246 samples ahead of k=49") !=
+                     std::string::npos,
+                 r.outcome.reason.c_str());
+        // A gap whose clock moved as far is dropped samples, as before.
+        RigStream gap;
+        gap.handshake().samples(0, 10).samples(15, 20).stopped();
+        Replay g;
+        QVERIFY(g.run(gap, 2.0));
+        QVERIFY2(g.outcome.complete, g.outcome.reason.c_str());
+        QCOMPARE(g.outcome.counts.dropped, std::size_t(5));
+    }
+
+    void firstIndexBeyondThePlanEndsTheRun() {
+        RigStream stream;
+        stream.handshake().sampleAt(4294967295u, 0).samples(1, 5).stopped();
+        Replay r;
+        QVERIFY(r.run(stream, 2.0));
+        checkEndedBadly(r, stream, 0, "beyond the 20 planned samples");
+    }
+
+    // Issue 12: a malformed handshake was reported as "no rig answered HELLO" (ts=0, MIN > MAX)
+    // or accepted (proto=2, channels named t, a,b or twice), and the session then refused.
+    void badHandshakeIsRefusedWithItsReason_data() {
+        QTest::addColumn<QString>("rig");
+        QTest::addColumn<QStringList>("channels");
+        QTest::addColumn<QString>("words");
+        const QString rig = QStringLiteral("RIG proto=1 name=bad ts=0.1 inputs=1 pressures=1 outputs=1");
+        const QString in = QStringLiteral("CH in 1 duty counts 51.2 153.6");
+        const QString p = QStringLiteral("CH p 1 chamber kPa 0 100");
+        const QString out = QStringLiteral("CH out 1 angle deg -10 120");
+        QTest::newRow("proto=2") << QStringLiteral("RIG proto=2 name=bad ts=0.1 inputs=1 pressures=1 outputs=1")
+                                 << QStringList{in, p, out}
+                                 << QStringLiteral("the rig speaks protocol version 2, this host speaks version 1");
+        QTest::newRow("ts=0") << QStringLiteral("RIG proto=1 name=bad ts=0 inputs=1 pressures=1 outputs=1")
+                              << QStringList{in, p, out}
+                              << QStringLiteral("not a plausible sample period");
+        QTest::newRow("ts absurd") << QStringLiteral("RIG proto=1 name=bad ts=1000000 inputs=1 pressures=1 outputs=1")
+                                   << QStringList{in, p, out}
+                                   << QStringLiteral("not a plausible sample period");
+        QTest::newRow("no outputs") << QStringLiteral("RIG proto=1 name=bad ts=0.1 inputs=1 pressures=1 outputs=0")
+                                    << QStringList{in, p}
+                                    << QStringLiteral("outputs >= 1");
+        QTest::newRow("MIN > MAX") << rig << QStringList{QStringLiteral("CH in 1 duty counts 153.6 51.2"), p, out}
+                                   << QStringLiteral("channel in 1 'duty': MIN 153.6");
+        QTest::newRow("named t") << rig << QStringList{in, p, QStringLiteral("CH out 1 t deg -10 120")}
+                                 << QStringLiteral("it is named 't', the name of the time column");
+        QTest::newRow("a,b") << rig << QStringList{in, p, QStringLiteral("CH out 1 a,b deg -10 120")}
+                             << QStringLiteral("its name 'a,b' may hold only printable ASCII");
+        QTest::newRow("quote") << rig << QStringList{in, p, QStringLiteral("CH out 1 a\"b deg -10 120")}
+                               << QStringLiteral("may hold only printable ASCII characters other than");
+        QTest::newRow("twice") << rig << QStringList{in, QStringLiteral("CH p 1 duty kPa 0 100"), out}
+                               << QStringLiteral("channel p 1 is named 'duty' like channel in 1");
+        QTest::newRow("control character")
+            << rig << QStringList{in, p, QStringLiteral("CH out 1 an\x01gle deg -10 120")}
+            << QStringLiteral("its name 'an\\x01gle'");
+        QTest::newRow("unit control")
+            << rig << QStringList{in, p, QStringLiteral("CH out 1 angle d\x1b[2Jg -10 120")}
+            << QStringLiteral("its unit 'd\\x1B[2Jg'");
+    }
+    void badHandshakeIsRefusedWithItsReason() {
+        QFETCH(QString, rig);
+        QFETCH(QStringList, channels);
+        QFETCH(QString, words);
+        RigStream stream;
+        stream.line(rig.toStdString());
+        for (const QString& ch : channels)
+            stream.line(ch.toStdString());
+        stream.line("READY").samples(0, 10).stopped();
+        Replay r;
+        QVERIFY(r.run(stream, 1.0));
+        QVERIFY(!r.outcome.runCreated);
+        QVERIFY(!r.outcome.complete);
+        const std::string& why = r.outcome.reason;
+        QVERIFY2(why.rfind("rig handshake: ", 0) == 0, why.c_str());
+        QVERIFY2(why.find(words.toStdString()) != std::string::npos, why.c_str());
+        for (const char c : why) // one line, nothing a name could fake output with
+            QVERIFY2(static_cast<unsigned char>(c) >= 0x20, why.c_str());
+        QVERIFY(!QFile::exists(QString::fromStdString(r.folder)));
+        QVERIFY(kwtest::hostLines(r.written).back().kind == MessageKind::Safe);
+    }
+
+    // Issue 12: a 10,000-character run name gave a raw filesystem error after the handshake
+    // and left an empty folder. Now refused before the link is even opened.
+    void badRunNameIsRefusedBeforeConnecting() {
+        RigStream stream;
+        stream.handshake().samples(0, 10).stopped();
+        for (const std::string& name : {std::string(10000, 'r'), std::string("a\nb"),
+                                        std::string("../x")}) {
+            Replay r;
+            r.runName = name;
+            QVERIFY(r.run(stream, 1.0));
+            QVERIFY(!r.outcome.runCreated);
+            QVERIFY2(r.outcome.reason.rfind("run name ", 0) == 0, r.outcome.reason.c_str());
+            QVERIFY(r.outcome.reason.size() < 200);
+            QVERIFY(r.outcome.reason.find('\n') == std::string::npos);
+            QVERIFY(r.written.isEmpty()); // the rig was never woken
+            QVERIFY(!QFile::exists(QString::fromStdString(r.folder)));
+        }
+    }
+
+    // Issue 12: when the disk filled during a recording the CSV write errors were ignored (2,500
+    // received, 1,624 in the CSV, once a row cut inside a number). A tmpfs of 128 KiB fills.
+    void fullDiskEndsTheRunWithWhatIsOnDisk() {
+        if (::geteuid() != 0)
+            QSKIP("needs root to mount a small tmpfs");
+        QTemporaryDir dir;
+        const QString mnt = dir.filePath(QStringLiteral("mnt"));
+        QVERIFY(QDir().mkpath(mnt));
+        if (::mount("tmpfs", mnt.toLocal8Bit().constData(), "tmpfs", 0, "size=128k") != 0)
+            QSKIP("mounting a tmpfs is not allowed here");
+        struct Unmount {
+            QString path;
+            ~Unmount() { ::umount2(path.toLocal8Bit().constData(), MNT_DETACH); }
+        } unmount{mnt};
+        RigStream stream;
+        stream.handshake().samples(0, 20000).stopped();
+        Replay r;
+        r.sessionFolder = (mnt + QStringLiteral("/session")).toStdString();
+        QVERIFY(r.run(stream, 2000.0)); // 20,000 planned: far more than fits
+        QVERIFY(!r.outcome.complete);
+        QVERIFY(r.outcome.runCreated);
+        const std::size_t onDisk = r.outcome.onDisk;
+        QVERIFY(onDisk > 100 && onDisk < 20000);
+        const std::string& why = r.outcome.reason;
+        QVERIFY2(why.find(r.folder + "/runs/replayed.csv: writing row " +
+                          std::to_string(onDisk + 1) + " failed (No space left on device); " +
+                          std::to_string(onDisk) + " rows are safely on disk") != std::string::npos,
+                 why.c_str());
+        QCOMPARE(r.outcome.counts.received, onDisk + 1); // the one that did not fit was received
+        // Every sample the rig sent up to the fault is the run, whole; the entry says so.
+        const std::vector<Message> rows(stream.sent().begin(),
+                                        stream.sent().begin() + static_cast<std::ptrdiff_t>(onDisk));
+        checkSession(r, rows, {});
+        const nlohmann::json rec = r.recording();
+        QCOMPARE(rec["complete"].get<bool>(), false);
+        QCOMPARE(rec["on_disk"].get<std::size_t>(), onDisk);
+        QCOMPARE(rec["received"].get<std::size_t>(), onDisk + 1);
+        QCOMPARE(rec["reason"].get<std::string>(), why);
+        QVERIFY(kwtest::hostLines(r.written).back().kind == MessageKind::Safe);
+        QVERIFY(!QFile::exists(QString::fromStdString(r.folder + "/runs/.replayed.reserve")));
     }
 
     void missingReplayFileIsOneLineAndNoRun() {

@@ -49,6 +49,18 @@ public:
             *koopman::protocol::FrameParser::parseLine(line.substr(0, line.size() - 1), nullptr));
         return append(line);
     }
+    /// S k with the values of sample k but the rig time `tMs` (a clock that repeats, goes
+    /// backwards or jumps).
+    RigStream& sampleAt(std::uint32_t k, double tMs) {
+        const std::string line = sampleText(k, tMs);
+        sent_.push_back(
+            *koopman::protocol::FrameParser::parseLine(line.substr(0, line.size() - 1), nullptr));
+        return append(line);
+    }
+    /// Any payload, framed with its right CRC (a hand-made handshake line, say).
+    RigStream& line(const std::string& payload) {
+        return append(koopman::protocol::frame(payload));
+    }
     RigStream& samples(std::uint32_t from, std::uint32_t to) { // [from, to)
         for (std::uint32_t k = from; k < to; ++k)
             sample(k);
@@ -87,11 +99,12 @@ public:
     }
 
 private:
-    static std::string sampleText(std::uint32_t k) {
+    static std::string sampleText(std::uint32_t k) { return sampleText(k, 100.0 * k); }
+    static std::string sampleText(std::uint32_t k, double tMs) {
         const double duty = dutyMin() + 10.24 * (k % 10);
-        const double pressure = 0.125 + 0.5 * k;
-        const double angle = -3.75 + 1.1 * k;
-        return koopman::protocol::sampleLine(k, 100.0 * k, {duty}, {pressure}, {angle});
+        const double pressure = 0.125 + 0.5 * (k % 1000);
+        const double angle = -3.75 + 1.1 * (k % 1000);
+        return koopman::protocol::sampleLine(k, tMs, {duty}, {pressure}, {angle});
     }
     RigStream& append(const std::string& line) {
         bytes_.append(line.data(), static_cast<qsizetype>(line.size()));

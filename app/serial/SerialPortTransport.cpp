@@ -1,5 +1,12 @@
 #include "serial/SerialPortTransport.h"
 
+#include <QDir>
+#include <QFileInfo>
+#include <QLockFile>
+#include <QSerialPortInfo>
+
+#include <unistd.h>
+
 namespace kw::serial {
 
 SerialPortTransport::SerialPortTransport(QString port, int baud, QObject* parent)
@@ -18,10 +25,37 @@ SerialPortTransport::~SerialPortTransport() {
 QString SerialPortTransport::describeOpenError(QSerialPort::SerialPortError error,
                                                const QString& port, const QString& detail) {
     switch (error) {
-    case QSerialPort::PermissionError:
+    case QSerialPort::PermissionError: {
+        // Qt says PermissionError both for a device we may not open and for one that another
+        // process holds (its lock file, an exclusive open). Only the first is cured by the
+        // 'dialout' group, and never for root.
+        const QSerialPortInfo info(port);
+        const QString device = info.systemLocation().isEmpty() ? port : info.systemLocation();
+        const bool mayOpen = ::access(QFile::encodeName(device).constData(), R_OK | W_OK) == 0;
+        if (::geteuid() == 0 || mayOpen) {
+            QString holder;
+            // QSerialPort's lock file: LCK.. and the device path after /dev/, '/' as '_'.
+            QString lockName = device.startsWith(QLatin1String("/dev/"))
+                                   ? device.mid(5)
+                                   : QFileInfo(device).fileName();
+            lockName.replace(QLatin1Char('/'), QLatin1Char('_'));
+            for (const char* dir : {"/var/lock", "/run/lock", "/tmp", "/var/tmp"}) {
+                QLockFile lock(QString::fromLatin1(dir) + QStringLiteral("/LCK..") + lockName);
+                qint64 pid = 0;
+                QString host, app;
+                if (lock.getLockInfo(&pid, &host, &app)) {
+                    holder = QStringLiteral(", held by process %1 %2").arg(pid).arg(app);
+                    break;
+                }
+            }
+            return QStringLiteral("%1 is busy: another process has it open or locked (%2%3); "
+                                  "close that program or choose another port")
+                .arg(port, detail, holder);
+        }
         return QStringLiteral("permission denied opening %1 (%2): add your user to the "
                               "'dialout' group (sudo usermod -aG dialout $USER) and log in again")
             .arg(port, detail);
+    }
     case QSerialPort::DeviceNotFoundError:
         return QStringLiteral("no serial port %1 (%2)").arg(port, detail);
     default:

@@ -23,8 +23,10 @@ public:
     [[nodiscard]] QString name() const override { return portName_; }
     [[nodiscard]] bool isOpen() const override { return port_.isOpen(); }
     [[nodiscard]] int baud() const { return baud_; }
-    /// The message a failed open gives for `error` on `port`: a permission error names the
-    /// `dialout` group.
+    /// The message a failed open gives for `error` on `port`. Qt's PermissionError is told
+    /// apart: a port we could open (or any port, as root) is busy — open or locked by another
+    /// process, whose pid is named when its lock file says it; only a port we may not open
+    /// names the `dialout` group.
     [[nodiscard]] static QString describeOpenError(QSerialPort::SerialPortError error,
                                                    const QString& port, const QString& detail);
 

@@ -1,6 +1,6 @@
 // koopman-cli record: drives a rig over the serial protocol (shared/PROTOCOL.md) with the
 // excitation of METHOD.md §9 and records a new run into a session, headless. The recording
-// runs on its own thread; Ctrl-C / SIGTERM leave the rig safe and the run on record.
+// runs on its own thread; Ctrl-C / SIGTERM / SIGHUP leave the rig safe and the run on record.
 #include "cli/CliSupport.h"
 #include "cli/Commands.h"
 
@@ -32,6 +32,7 @@ nlohmann::json outcomeJson(const kw::serial::RecordingOutcome& o, const std::str
             {"rig", o.rigLine},
             {"planned", o.plannedSamples},
             {"received", o.counts.received},
+            {"on_disk", o.onDisk},
             {"dropped", o.counts.dropped},
             {"duplicates", o.counts.duplicates},
             {"malformed", o.counts.malformed},
@@ -93,6 +94,12 @@ int runRecordCommand(const QStringList& arguments) {
     else
         throw CliError("--role must be train or test, not '" + role.toStdString() + "'");
     const bool json = parser.isSet(QStringLiteral("json"));
+    // Checked before the rig is woken: a bad name is refused with nothing connected or made.
+    try {
+        koopman::checkRecordingRunName(plan.run);
+    } catch (const std::exception& e) {
+        throw CliError(std::string("--run: ") + e.what());
+    }
 
     // The recording lives on its own thread (with the serial port it is given); this one only
     // waits and relays messages. `recording` owns both and joins the thread on every way out.
@@ -116,8 +123,7 @@ int runRecordCommand(const QStringList& arguments) {
     kw::serial::TerminationSignals termination;
     QObject::connect(&termination, &kw::serial::TerminationSignals::requested, recorder,
                      [recorder](int number) {
-                         recorder->abort(number == SIGINT ? QStringLiteral("interrupted (SIGINT)")
-                                                          : QStringLiteral("terminated (SIGTERM)"));
+                         recorder->abort(kw::serial::TerminationSignals::describe(number));
                      });
     QMetaObject::invokeMethod(recorder, &kw::serial::Recorder::start, Qt::QueuedConnection);
     loop.exec();
@@ -129,10 +135,11 @@ int runRecordCommand(const QStringList& arguments) {
     if (json) {
         printJson(outcomeJson(outcome, plan.session.generic_string(), plan.run));
     } else {
-        std::printf("%s: %zu of %zu samples (dropped %zu, duplicates %zu, malformed %zu, gaps "
-                    "%zu) -> %s\n",
+        std::printf("%s: %zu of %zu samples, %zu on disk (dropped %zu, duplicates %zu, malformed "
+                    "%zu, gaps %zu) -> %s\n",
                     outcome.complete ? "complete" : "INCOMPLETE", outcome.counts.received,
-                    outcome.plannedSamples, outcome.counts.dropped, outcome.counts.duplicates,
+                    outcome.plannedSamples, outcome.onDisk, outcome.counts.dropped,
+                    outcome.counts.duplicates,
                     outcome.counts.malformed, outcome.gaps.size(),
                     outcome.runFile.generic_string().c_str());
     }

@@ -11,6 +11,8 @@ namespace kw::serial {
 
 namespace {
 int gPipe[2] = {-1, -1};
+// A closed terminal (SIGHUP) ends a recording as Ctrl-C does: rig safe, run finished.
+constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP};
 
 extern "C" void onTerminationSignal(int number) {
     const unsigned char byte = static_cast<unsigned char>(number);
@@ -34,13 +36,22 @@ TerminationSignals::TerminationSignals(QObject* parent) : QObject(parent) {
     action.sa_handler = onTerminationSignal;
     sigemptyset(&action.sa_mask);
     action.sa_flags = SA_RESTART;
-    ::sigaction(SIGINT, &action, nullptr);
-    ::sigaction(SIGTERM, &action, nullptr);
+    for (const int number : kSignals)
+        ::sigaction(number, &action, nullptr);
+}
+
+QString TerminationSignals::describe(int number) {
+    switch (number) {
+    case SIGINT: return QStringLiteral("interrupted (SIGINT)");
+    case SIGTERM: return QStringLiteral("terminated (SIGTERM)");
+    case SIGHUP: return QStringLiteral("hung up (SIGHUP: the terminal closed)");
+    default: return QStringLiteral("signal %1").arg(number);
+    }
 }
 
 TerminationSignals::~TerminationSignals() {
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
+    for (const int number : kSignals)
+        std::signal(number, SIG_DFL);
     delete notifier_;
     ::close(gPipe[0]);
     ::close(gPipe[1]);

@@ -1,15 +1,15 @@
 #pragma once
 /// @file TerminationSignals.h
-/// @brief SIGINT and SIGTERM as a Qt signal, so that a command line tool can leave the rig in
-/// its safe state and its run on record before it exits (self-pipe, QSocketNotifier).
+/// @brief SIGINT, SIGTERM and SIGHUP as a Qt signal, so that a command line tool can leave the
+/// rig in its safe state and its run on record before it exits (self-pipe, QSocketNotifier).
 #include <QObject>
 
 class QSocketNotifier;
 
 namespace kw::serial {
 
-/// @brief While one exists, SIGINT and SIGTERM emit requested() on its thread instead of
-/// killing the process. One at a time.
+/// @brief While one exists, SIGINT, SIGTERM and SIGHUP (the terminal closed, an ssh session
+/// dropped) emit requested() on its thread instead of killing the process. One at a time.
 class TerminationSignals : public QObject {
     Q_OBJECT
 public:
@@ -17,8 +17,13 @@ public:
     ~TerminationSignals() override;
 
 signals:
-    /// The signal number that arrived (SIGINT or SIGTERM).
+    /// The signal number that arrived (SIGINT, SIGTERM or SIGHUP).
     void requested(int signalNumber);
+
+public:
+    /// "interrupted (SIGINT)", "terminated (SIGTERM)", "hung up (SIGHUP)": the reason a run
+    /// ended by `signalNumber` is given.
+    [[nodiscard]] static QString describe(int signalNumber);
 
 private:
     QSocketNotifier* notifier_ = nullptr;

@@ -1,6 +1,7 @@
 #include "koopman/protocol/RigDescription.h"
 
 #include "koopman/Error.h"
+#include "koopman/protocol/FrameWriter.h"
 
 #include <cmath>
 #include <cstdio>
@@ -54,9 +55,9 @@ void checkIdentity(const RigIdentity& id, const std::string& payload) {
     if (!printableAscii(id.name))
         refuse("the rig's name holds characters other than printable ASCII", payload);
     if (!(id.samplePeriod >= kMinSamplePeriod && id.samplePeriod <= kMaxSamplePeriod))
-        refuse("ts=" + shown(std::to_string(id.samplePeriod)) +
+        refuse("ts=" + shown(formatNumber(id.samplePeriod)) +
                    " s is not a plausible sample period (this host records " +
-                   "0.001 s to 10 s)",
+                   "0.001 s to 1 s)",
                payload);
     if (id.inputs < 1 || id.outputs < 1 || id.pressures < 0)
         refuse("a rig needs inputs >= 1, outputs >= 1 and pressures >= 0", payload);
@@ -82,8 +83,8 @@ void checkChannel(const ChannelLine& ch, const std::string& payload) {
                    "' may hold only printable ASCII characters",
                payload);
     if (!(ch.min <= ch.max))
-        refuse(which + " '" + ch.name + "': MIN " + shown(std::to_string(ch.min)) +
-                   " is above MAX " + shown(std::to_string(ch.max)),
+        refuse(which + " '" + ch.name + "': MIN " + shown(formatNumber(ch.min)) +
+                   " is above MAX " + shown(formatNumber(ch.max)),
                payload);
 }
 

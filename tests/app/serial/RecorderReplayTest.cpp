@@ -369,12 +369,12 @@ private slots:
                               << QStringLiteral("not a plausible sample period");
         QTest::newRow("ts absurd") << QStringLiteral("RIG proto=1 name=bad ts=1000000 inputs=1 pressures=1 outputs=1")
                                    << QStringList{in, p, out}
-                                   << QStringLiteral("not a plausible sample period");
+                                   << QStringLiteral("ts=1000000 s is not a plausible sample period");
         QTest::newRow("no outputs") << QStringLiteral("RIG proto=1 name=bad ts=0.1 inputs=1 pressures=1 outputs=0")
                                     << QStringList{in, p}
                                     << QStringLiteral("outputs >= 1");
         QTest::newRow("MIN > MAX") << rig << QStringList{QStringLiteral("CH in 1 duty counts 153.6 51.2"), p, out}
-                                   << QStringLiteral("channel in 1 'duty': MIN 153.6");
+                                   << QStringLiteral("channel in 1 'duty': MIN 153.6 is above MAX 51.2");
         QTest::newRow("named t") << rig << QStringList{in, p, QStringLiteral("CH out 1 t deg -10 120")}
                                  << QStringLiteral("it is named 't', the name of the time column");
         QTest::newRow("a,b") << rig << QStringList{in, p, QStringLiteral("CH out 1 a,b deg -10 120")}

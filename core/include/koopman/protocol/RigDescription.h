@@ -10,9 +10,10 @@ namespace koopman::protocol {
 
 /// The protocol version this host speaks (`HELLO 1`); a rig must answer `proto=1`.
 inline constexpr int kProtocolVersion = 1;
-/// The sample periods (`ts`, s) a recording accepts: 1 kHz down to one sample in 10 s.
+/// The sample periods (`ts`, s) a recording accepts: 1 kHz down to 1 Hz (the recorder calls
+/// 3 silent periods a stall and gives a run up after 5 s without a sample).
 inline constexpr double kMinSamplePeriod = 0.001;
-inline constexpr double kMaxSamplePeriod = 10.0;
+inline constexpr double kMaxSamplePeriod = 1.0;
 /// Most channels (in + p + out) a rig may announce: an S line of them fits in 255 bytes.
 inline constexpr int kMaxChannels = 100;
 

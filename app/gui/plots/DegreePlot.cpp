@@ -2,6 +2,7 @@
 
 #include "gui/plots/PlotStyle.h"
 #include "report/FigureSupport.h"
+#include "report/SweepTables.h"
 
 #include "koopman/evaluation/Sweep.h"
 
@@ -46,6 +47,7 @@ void fillDegreePlot(QCustomPlot* plot, const koopman::SweepResult& result, int d
     const auto rects = resetPlot(plot, QObject::tr("Prediction NRMSE over the degree ρ"), 1);
     QCPAxis* x = rects[0]->axis(QCPAxis::atBottom);
     QCPAxis* y = rects[0]->axis(QCPAxis::atLeft);
+    plot->legend->setWrap(5); // before the entries: a grid wraps only what is added after
 
     std::vector<std::string> bases;
     std::vector<std::string> models;
@@ -68,8 +70,9 @@ void fillDegreePlot(QCustomPlot* plot, const koopman::SweepResult& result, int d
         const auto [model, basis] = key;
         auto* graph = plot->addGraph(x, y);
         graph->setData(line.first, line.second);
-        graph->setName(QString::fromStdString(bases[std::size_t(basis)] + " / " +
-                                              models[std::size_t(model)]));
+        // "monomial KLM": short enough for five entries a row in a laptop-sized panel.
+        graph->setName(QString::fromStdString(bases[std::size_t(basis)] + " " +
+                                              modelDisplayName(models[std::size_t(model)])));
         const QColor colour = seriesColor(basis);
         graph->setPen(QPen(colour, 1.6, modelPen(model)));
         graph->setScatterStyle(QCPScatterStyle(modelMarker(model), colour, 7));

@@ -182,12 +182,21 @@ void checkMatStructure(const std::filesystem::path& file, std::size_t inflateLim
     const std::string place = printable(file.generic_string()) + ": ";
     std::ifstream in(file, std::ios::binary);
     const std::string bytes{std::istreambuf_iterator<char>(in), {}};
-    if (bytes.size() < 128)
-        return; // not level 5: matio says what it is
-    const std::string_view endian(bytes.data() + 126, 2);
-    if (endian != "IM" && endian != "MI")
-        return; // v4 or HDF5-based v7.3: not this format
-    const bool swap = endian == "MI";
+    // Every MAT-file this reader takes (v5, v7, and v7.3 with its HDF5 body) starts with the
+    // 128-byte level-5 header ending in "IM" or "MI". Anything else is refused here: libmatio
+    // would try it as a v4 file, whose header sizes it trusts (a 3.6 KB fuzz input had it
+    // touch 1.9 GB).
+    if (bytes.size() < 128 || (std::string_view(bytes.data() + 126, 2) != "IM" &&
+                               std::string_view(bytes.data() + 126, 2) != "MI"))
+        throw InputError(place + "not a MATLAB v5/v7 .mat file (no level-5 header; "
+                                 "v4 files are not read)");
+    const bool swap = std::string_view(bytes.data() + 126, 2) == "MI";
+    std::uint16_t version = 0;
+    std::memcpy(&version, bytes.data() + 124, 2);
+    if (swap)
+        version = std::uint16_t((version >> 8) | (version << 8));
+    if (version == 0x0200)
+        return; // v7.3: the body is HDF5, which matio reads through libhdf5
     Walker top(bytes, swap, place);
     for (std::size_t at = 128; at + 8 <= bytes.size();) {
         const Tag t = top.tagAt(at, bytes.size());

@@ -9,10 +9,10 @@
 
 namespace koopman::detail {
 
-/// Throws InputError naming the file when an array of a level-5 file declares more elements
-/// than its bytes can hold, is nested deeper than 32 arrays, or a compressed variable
-/// inflates beyond `inflateLimit` bytes. Files of other formats (v4, HDF5-based v7.3) pass
-/// untouched: matio says what they are.
+/// Throws InputError naming the file when it has no level-5 header (v4 files are not read),
+/// or an array of a level-5 file declares more elements than its bytes can hold, is nested
+/// deeper than 32 arrays, or a compressed variable inflates beyond `inflateLimit` bytes. A
+/// v7.3 file (HDF5 body) passes untouched: matio reads it through libhdf5.
 void checkMatStructure(const std::filesystem::path& file,
                        std::size_t inflateLimit = std::size_t(1) << 30);
 

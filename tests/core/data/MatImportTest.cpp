@@ -295,6 +295,26 @@ private slots:
         for (const char* seed : {"cells-v6.mat", "cells-v7.mat", "structs.mat"})
             QCOMPARE(int(koopman::loadSession(seeds / seed).runs.size()), 3);
     }
+
+    void withoutALevelFiveHeaderIsRefusedBeforeMatio() {
+        // fuzz_mat in CI: a 3.6 KB file whose header text was lost. libmatio tried it as a v4
+        // file and touched 1.9 GB for 1.7 s; it is refused at once now.
+        const fs::path file =
+            kwtest::dataDir() / "bad" / "fuzz" / "mat" / "no-level5-header-v4-guess.mat";
+        const QString m = kwtest::inputErrorOf([&] { (void)koopman::loadSession(file); });
+        QVERIFY2(m.contains("no-level5-header-v4-guess.mat") && m.contains("no level-5 header"),
+                 qPrintable(m));
+        // A v7.3 file (HDF5 body behind the same header) is not walked as level 5: it loads.
+        QTemporaryDir dir;
+        const fs::path v73 = fs::path(dir.path().toStdString()) / "v73.mat";
+        mat_t* mat = Mat_CreateVer(v73.string().c_str(), nullptr, MAT_FT_MAT73);
+        if (!mat)
+            QSKIP("this libmatio was built without HDF5 (no v7.3)");
+        writeCellArray(mat, "train", {trial(40, 1.0), trial(30, 2.0)});
+        writeCellArray(mat, "val", {trial(20, 3.0)});
+        Mat_Close(mat);
+        QCOMPARE(int(koopman::loadSession(v73).runs.size()), 3);
+    }
 };
 
 QTEST_GUILESS_MAIN(MatImportTest)

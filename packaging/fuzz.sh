@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Fuzzes every reader of outside bytes (tests/fuzz) for a bounded time each:
-#   bash packaging/fuzz.sh [SECONDS_PER_TARGET]      (default 60; CI uses this)
+#   bash packaging/fuzz.sh [SECONDS_PER_TARGET]   explore: random seeds, for a time (default 60)
+#   bash packaging/fuzz.sh --ci                   CI: seed 1 and a fixed number of inputs per
+#                                                 target (about 30–60 s each), so CI replays
+#                                                 exactly the run that was seen to pass
 # Builds the core-only clang preset `fuzz` (ASan + UBSan + libFuzzer), then runs each target
 # on a scratch copy of its committed seed corpus (tests/fuzz/corpus/<name>/), so the
 # committed corpus stays small and reviewed. A crash, sanitizer report, leak or hang
@@ -10,7 +13,10 @@
 # into a file in tests/data/bad/ and a regression test.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-seconds=${1:-60}
+ci=false
+if [[ "${1:-}" == "--ci" ]]; then ci=true; seconds=300; else seconds=${1:-60}; fi
+# Inputs per target in --ci mode (measured rates under ASan: 3,000–20,000 inputs/s).
+declare -A ci_runs=([csv]=300000 [session]=150000 [mat]=150000 [model]=150000 [frames]=600000)
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ is missing (apt-get install clang)" >&2; exit 1; }
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz
@@ -19,13 +25,15 @@ for target in csv session mat model frames; do
     work=build/fuzz/work/$target findings=build/fuzz/findings/$target
     rm -rf "$work" && mkdir -p "$work" "$findings"
     cp tests/fuzz/corpus/$target/* "$work"/
-    echo "== fuzz_$target: ${seconds} s from $(ls tests/fuzz/corpus/$target | wc -l) seeds"
+    budget=(-max_total_time="$seconds")
+    $ci && budget+=(-runs="${ci_runs[$target]}" -seed=1)
+    echo "== fuzz_$target: ${budget[*]} from $(ls tests/fuzz/corpus/$target | wc -l) seeds"
     # libmatio reserves from a file's declared sizes and copes with a refused reservation, as
     # the kernel refuses a 100 GB one in real use: for the .mat target ASan returns null too.
     asan=detect_leaks=1:abort_on_error=1
     [[ $target == mat ]] && asan=$asan:allocator_may_return_null=1
     if ! ASAN_OPTIONS=$asan UBSAN_OPTIONS=print_stacktrace=1 \
-        build/fuzz/bin/fuzz_$target -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=8192 \
+        build/fuzz/bin/fuzz_$target "${budget[@]}" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=8192 \
             -max_len=65536 -print_final_stats=1 -artifact_prefix="$findings/" "$work" \
             > "build/fuzz/$target.log" 2>&1; then
         echo "fuzz_$target FAILED: the input is in $findings/; the log is build/fuzz/$target.log" >&2

@@ -55,7 +55,7 @@ kw_core_library(koopman_evaluation evaluation PUBLIC_DEPS koopman_models)
 # The analysis of a fitted model: modes, frequency response, horizon curve, residuals.
 kw_core_library(koopman_analysis analysis PUBLIC_DEPS koopman_evaluation)
 kw_core_library(koopman_rigs rigs PUBLIC_DEPS koopman_data)
-kw_core_library(koopman_protocol protocol)
+kw_core_library(koopman_protocol protocol PRIVATE_DEPS koopman_data)
 get_target_property(kw_protocol_type koopman_protocol TYPE)
 if(kw_protocol_type STREQUAL "INTERFACE_LIBRARY")
     target_include_directories(koopman_protocol INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/freestanding)

@@ -1,6 +1,7 @@
 #include "serial/Recorder.h"
 
 #include "koopman/Error.h"
+#include "koopman/data/SafeInput.h"
 #include "koopman/protocol/FrameWriter.h"
 
 #include <QDateTime>
@@ -18,24 +19,9 @@ QByteArray bytesOf(const std::string& line) {
     return QByteArray::fromStdString(line);
 }
 
-// A line from the rig as a message shows it: printable ASCII, other bytes as \xNN, short.
+// A line from the rig as a message shows it: quoted, koopman::printable, short.
 std::string shownLine(const std::string& line) {
-    std::string out = "'";
-    for (const char c : line) {
-        if (out.size() > 80) {
-            out += "...";
-            break;
-        }
-        const auto b = static_cast<unsigned char>(c);
-        if (b >= 0x20 && b < 0x7f) {
-            out += c;
-        } else {
-            char hex[8];
-            std::snprintf(hex, sizeof hex, "\\x%02X", b);
-            out += hex;
-        }
-    }
-    return out + "'";
+    return "'" + koopman::printable(line, 80) + "'";
 }
 
 QVector<double> qvector(const std::vector<double>& v) {

@@ -96,6 +96,25 @@ bool writeAll(int fd, const std::string& text, std::size_t& done) {
     return true;
 }
 
+/// Deletes every `runs/.<run>.reserve` that no recorder holds an flock on: a recorder killed
+/// with kill -9 could not give its reserve back.
+void removeStaleReserves(const fs::path& runsDir) {
+    std::error_code ec;
+    for (fs::directory_iterator it(runsDir, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (name.size() < 9 || name.front() != '.' ||
+            name.compare(name.size() - 8, 8, ".reserve") != 0 ||
+            !it->is_regular_file(ec) || it->is_symlink(ec))
+            continue;
+        const int fd = ::open(it->path().c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+        if (fd < 0)
+            continue;
+        if (::flock(fd, LOCK_EX | LOCK_NB) == 0)
+            ::unlink(it->path().c_str());
+        ::close(fd);
+    }
+}
+
 /// The session's advisory lock: flock on `.session.json.lock` in the folder, held for one
 /// read-merge-write of session.json. Waits up to kLockPatience for another holder.
 class SessionLock {
@@ -254,6 +273,10 @@ RecordingStore::RecordingStore(const fs::path& folder, const std::string& run, R
             ::close(csv_);
             csv_ = -1;
         }
+        if (reserveFd_ >= 0) {
+            ::close(reserveFd_);
+            reserveFd_ = -1;
+        }
         for (auto f = madeFiles.rbegin(); f != madeFiles.rend(); ++f)
             fs::remove(*f, ignored);
         for (auto d = madeDirs.rbegin(); d != madeDirs.rend(); ++d)
@@ -342,18 +365,21 @@ RecordingStore::RecordingStore(const fs::path& folder, const std::string& run, R
 
         // Room for the last session.json update, kept until the run ends: when the disk fills
         // during the run, the entry can still say what is on disk.
+        // It is flock'ed for as long as the run records, so a reserve nobody holds is one a
+        // killed recorder left: removed here, under the session lock.
+        removeStaleReserves(runsDir);
         reservePath_ = runsDir / ("." + run + ".reserve");
-        const int reserve = ::open(reservePath_.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
-        if (reserve < 0)
+        reserveFd_ = ::open(reservePath_.c_str(),
+                            O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
+        if (reserveFd_ < 0)
             throw InputError(reservePath_.generic_string() + ": can not be created: " +
                              errorText(errno));
         madeFiles.push_back(reservePath_);
+        ::flock(reserveFd_, LOCK_EX | LOCK_NB);
         const std::uintmax_t jsonBytes =
             fs::exists(jsonStatus) ? fs::file_size(json, ec) : std::uintmax_t(0);
         const off_t reserveBytes = static_cast<off_t>(16384 + 2 * (ec ? 0 : jsonBytes));
-        const int fallocated = ::posix_fallocate(reserve, 0, reserveBytes);
-        ::close(reserve);
+        const int fallocated = ::posix_fallocate(reserveFd_, 0, reserveBytes);
         if (fallocated != 0)
             throw InputError(folder.generic_string() + ": no room to record (reserving " +
                              std::to_string(reserveBytes) + " bytes for session.json: " +
@@ -406,6 +432,10 @@ void RecordingStore::releaseReserve() {
     if (!reservePath_.empty()) {
         ::unlink(reservePath_.c_str());
         reservePath_.clear();
+    }
+    if (reserveFd_ >= 0) {
+        ::close(reserveFd_); // and with it the flock
+        reserveFd_ = -1;
     }
 }
 

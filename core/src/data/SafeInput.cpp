@@ -43,6 +43,17 @@ std::size_t utf8Length(std::string_view text, std::size_t i) {
     // C1 control characters (U+0080 … U+009F) steer some terminals: escaped like C0 ones.
     if (lead == 0xC2 && byte(i + 1) <= 0x9F)
         return 0;
+    // Characters that break or reorder a line without looking like it: U+2028/U+2029 (line
+    // and paragraph separators), the bidi marks and overrides U+200E/F, U+202A…U+202E,
+    // U+2066…U+2069 (a name could reverse the rest of the message) and U+061C.
+    if (lead == 0xE2 && byte(i + 1) == 0x80 &&
+        (byte(i + 2) == 0x8E || byte(i + 2) == 0x8F ||
+         (byte(i + 2) >= 0xA8 && byte(i + 2) <= 0xAE)))
+        return 0;
+    if (lead == 0xE2 && byte(i + 1) == 0x81 && byte(i + 2) >= 0xA6 && byte(i + 2) <= 0xA9)
+        return 0;
+    if (lead == 0xD8 && byte(i + 1) == 0x9C)
+        return 0;
     return n;
 }
 
@@ -129,7 +140,8 @@ void prescanJson(const std::string& text, const std::string& display) {
                 if (std::isinf(value))
                     throw InputError(printable(display) + ": line " + std::to_string(line) +
                                      ", column " + std::to_string(column) + ": number '" +
-                                     printable(token, kMaxQuotedChars) + "' is out of the range of a double");
+                                     printable(token, kMaxQuotedChars) +
+                                     "' is out of the range of a double");
             }
             column += end - i - 1;
             i = end - 1;
@@ -176,8 +188,7 @@ std::string printable(std::string_view text, std::size_t maxChars) {
     return out;
 }
 
-void requireRegularFile(const fs::path& file, std::uintmax_t maxBytes,
-                        const std::string& display) {
+void requireRegularFile(const fs::path& file, std::uintmax_t maxBytes, const std::string& display) {
     struct stat st {};
     if (::stat(file.c_str(), &st) != 0)
         throw InputError(printable(display) + ": can not be opened for reading (" +

@@ -1,35 +1,20 @@
 #include "koopman/protocol/RigDescription.h"
 
 #include "koopman/Error.h"
+#include "koopman/data/SafeInput.h"
 #include "koopman/protocol/FrameWriter.h"
 
 #include <cmath>
-#include <cstdio>
 #include <set>
 
 namespace koopman::protocol {
 
 namespace {
 
-// Text from the rig as a message shows it: printable ASCII kept, every other byte as \xNN,
-// at most 80 characters (a name can never fake a line of output).
+// Text from the rig as a message shows it: koopman::printable, at most 80 characters (a
+// name can never fake a line of output).
 std::string shown(const std::string& text) {
-    std::string out;
-    for (const char c : text) {
-        if (out.size() >= 80) {
-            out += "...";
-            break;
-        }
-        const auto b = static_cast<unsigned char>(c);
-        if (b >= 0x20 && b < 0x7f) {
-            out += c;
-        } else {
-            char hex[8];
-            std::snprintf(hex, sizeof hex, "\\x%02X", b);
-            out += hex;
-        }
-    }
-    return out;
+    return koopman::printable(text, 80);
 }
 
 bool printableAscii(const std::string& text) {

@@ -255,6 +255,28 @@ private slots:
                  std::string("stopped before the first sample"));
     }
 
+    // A recorder killed with kill -9 could not give its reserve back; the next recording
+    // deletes such a reserve, but never the one of a recorder still running (it holds an
+    // flock on it).
+    void staleReserveIsRemovedLiveOneKept() {
+        QTemporaryDir dir;
+        const fs::path folder = fs::path(dir.path().toStdString()) / "arm";
+        RecordingStore live(folder, "live", koopman::RunRole::Train, twoInputRig(), "now");
+        QVERIFY(fs::exists(folder / "runs" / ".live.reserve"));
+        std::ofstream(folder / "runs" / ".killed.reserve") << std::string(16384, '\0');
+        {
+            RecordingStore next(folder, "next", koopman::RunRole::Train, twoInputRig(), "now");
+            QVERIFY(!fs::exists(folder / "runs" / ".killed.reserve"));
+            QVERIFY(fs::exists(folder / "runs" / ".live.reserve"));
+            QVERIFY(fs::exists(folder / "runs" / ".next.reserve"));
+            next.finish(true, {}, RecordingCounts{});
+        }
+        QVERIFY(!fs::exists(folder / "runs" / ".next.reserve"));
+        QVERIFY(fs::exists(folder / "runs" / ".live.reserve"));
+        live.finish(true, {}, RecordingCounts{});
+        QVERIFY(!fs::exists(folder / "runs" / ".live.reserve"));
+    }
+
     // Issue 12: `record` wrote its CSV through a runs/ symlink that leaves the session folder.
     void runsFolderLinkedOutsideIsRefused() {
         QTemporaryDir dir;

@@ -56,6 +56,19 @@ private slots:
         QCOMPARE(koopman::printable(std::string(500, 'a'), 10), std::string(10, 'a') + "\xE2\x80\xA6");
     }
 
+    void printableEscapesUnicodeLineBreaksAndBidiControls() {
+        // U+2028 breaks a line in many terminals and log viewers; U+202E reverses the rest of
+        // the message ("run\u202Elmth.exe" shows as "runexe.html").
+        QCOMPARE(koopman::printable("a\xe2\x80\xa8" "b"), std::string("a\\xE2\\x80\\xA8b"));
+        QCOMPARE(koopman::printable("a\xe2\x80\xa9" "b"), std::string("a\\xE2\\x80\\xA9b"));
+        QCOMPARE(koopman::printable("run\xe2\x80\xae" "lmth"), std::string("run\\xE2\\x80\\xAElmth"));
+        QCOMPARE(koopman::printable("x\xe2\x81\xa6" "y"), std::string("x\\xE2\\x81\\xA6y"));
+        QCOMPARE(koopman::printable("x\xe2\x80\x8f" "y"), std::string("x\\xE2\\x80\\x8Fy"));
+        QCOMPARE(koopman::printable("x\xd8\x9c" "y"), std::string("x\\xD8\\x9Cy"));
+        // Their neighbours are ordinary punctuation and pass: U+2026 (…) and U+2070 (⁰).
+        QCOMPARE(koopman::printable("\xe2\x80\xa6\xe2\x81\xb0"), std::string("\xe2\x80\xa6\xe2\x81\xb0"));
+    }
+
     void deepJsonIsRefusedWithoutRecursion() {
         // 200,000 levels in an unknown key of session.json crashed every command (SIGSEGV).
         QTemporaryDir dir;

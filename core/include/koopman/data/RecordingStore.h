@@ -125,6 +125,7 @@ private:
     std::string started_;
     std::filesystem::path csvPath_;
     std::filesystem::path reservePath_; ///< space kept for the last session.json update
+    int reserveFd_ = -1; ///< holds an flock on the reserve while the run records
     int csv_ = -1;
     long long offset_ = 0;       ///< bytes of whole lines in the CSV
     long long syncedOffset_ = 0; ///< of those, bytes known to be on the disk

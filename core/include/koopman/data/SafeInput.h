@@ -27,10 +27,11 @@ inline constexpr std::size_t kMaxQuotedChars = 120;
 
 /// `text` as a message may quote it on one line: control characters become escapes
 /// (\n, \r, \t, other bytes < 0x20, 0x7f and C1 controls as \xNN), bytes that are not UTF-8
-/// become \xNN, and text longer than `maxChars` characters is cut with "…". Printable text
-/// (any language) passes unchanged; a backslash is kept as it is, so applying it to a whole
-/// message that already holds escaped names changes nothing. Every message that embeds a
-/// user's name (file, run, channel, field) or cell goes through this.
+/// become \xNN, so do the Unicode line/paragraph separators and bidi controls (each byte), and text
+/// longer than `maxChars` characters is cut with "…". Printable text (any language) passes
+/// unchanged; a backslash is kept as it is, so applying it to a whole message that already holds
+/// escaped names changes nothing. Every message that embeds a user's name (file, run, channel,
+/// field) or cell goes through this.
 [[nodiscard]] std::string printable(std::string_view text,
                                     std::size_t maxChars = std::string_view::npos);
 
@@ -50,8 +51,7 @@ void requireRegularFile(const std::filesystem::path& file, std::uintmax_t maxByt
 /// Parses JSON text. Refuses, with one InputError line naming `display` and the line and
 /// column: nesting deeper than kMaxJsonDepth, a number out of the range of a double (1e999),
 /// and any syntax error. Never lets a nlohmann exception out.
-[[nodiscard]] nlohmann::json parseJsonDocument(const std::string& text,
-                                               const std::string& display);
+[[nodiscard]] nlohmann::json parseJsonDocument(const std::string& text, const std::string& display);
 
 /// readRegularFile + parseJsonDocument.
 [[nodiscard]] nlohmann::json readJsonFile(const std::filesystem::path& file,

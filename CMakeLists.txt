@@ -49,6 +49,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+# The .npz export's zip (core/src/export): Debian's libzip-dev.
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 
 # Warnings for our own targets only (never global flags).
 add_library(kw_warnings INTERFACE)

@@ -4,7 +4,7 @@
 # which adapt plugins to the core's plain BasisFactory / ModelFactory.
 #
 # One shared library per concern, linked in the direction of the dependencies:
-#   data (+prep) <- lifting <- models <- evaluation <- analysis ;  data <- rigs ;  protocol (freestanding)
+#   data (+prep) <- lifting <- models <- evaluation <- analysis ;  data <- rigs, export ;  protocol (freestanding)
 # Each folder's sources are picked up by a glob so that adding a file to a concern needs no
 # edit here; the libraries themselves and their links are spelled out.
 
@@ -54,6 +54,9 @@ kw_core_library(koopman_models models schema PUBLIC_DEPS koopman_lifting
 kw_core_library(koopman_evaluation evaluation PUBLIC_DEPS koopman_models)
 # The analysis of a fitted model: modes, frequency response, horizon curve, residuals.
 kw_core_library(koopman_analysis analysis PUBLIC_DEPS koopman_evaluation)
+# Saved models for other tools: MATLAB .mat through matio, NumPy .npz through libzip.
+kw_core_library(koopman_export export PUBLIC_DEPS koopman_data
+    PRIVATE_DEPS PkgConfig::MATIO PkgConfig::LIBZIP)
 kw_core_library(koopman_rigs rigs PUBLIC_DEPS koopman_data)
 kw_core_library(koopman_protocol protocol)
 get_target_property(kw_protocol_type koopman_protocol TYPE)
@@ -65,8 +68,8 @@ else()
 endif()
 
 # Everything of the core, for the app and the tests: Qt-free.
-set(KW_CORE_LIBRARIES koopman_data koopman_lifting koopman_models koopman_evaluation koopman_analysis koopman_rigs
-    koopman_protocol)
+set(KW_CORE_LIBRARIES koopman_data koopman_lifting koopman_models koopman_evaluation koopman_analysis koopman_export
+    koopman_rigs koopman_protocol)
 set(KW_CORE_LIBRARIES ${KW_CORE_LIBRARIES} PARENT_SCOPE)
 add_library(koopman_core INTERFACE)
 add_library(koopman::core ALIAS koopman_core)

@@ -17,5 +17,6 @@ int runPredictCommand(const QStringList& arguments);
 int runAnalyzeCommand(const QStringList& arguments);
 int runRigCommand(const QStringList& arguments);
 int runRecordCommand(const QStringList& arguments);
+int runExportCommand(const QStringList& arguments);
 
 } // namespace kwcli

@@ -37,6 +37,8 @@ const Command kCommands[] = {
     {"predict", "free-run a saved model (MODEL.json) on a session's runs", false, kwcli::runPredictCommand},
     {"analyze", "modes, frequency response, horizon curve and residuals of a saved model", false,
      kwcli::runAnalyzeCommand},
+    {"export", "write a saved model for MATLAB (.mat) or NumPy (.npz)", false,
+     kwcli::runExportCommand},
     {"rig", "serve a virtual rig (soft2d, soft3d) on a pseudo-terminal", false, kwcli::runRigCommand},
     {"record", "record a run from a rig on a serial port into a session", false, kwcli::runRecordCommand},
 };

@@ -48,3 +48,17 @@ foreach(plugin kw_basis_monomial kw_basis_gaussian kw_model_linear)
         add_dependencies(test_bad_input_corpus ${plugin})
     endif()
 endforeach()
+
+# koopman-cli export: .mat (read back through matio) and .npz (unzipped, .npy headers parsed
+# by the test) equal MODEL.json bit for bit (docs/export.md).
+kw_add_test(test_export_cli SOURCES ExportCliTest.cpp LIBS PkgConfig::MATIO nlohmann_json::nlohmann_json
+            LABELS app cli)
+if(TARGET koopman-cli)
+    add_dependencies(test_export_cli koopman-cli)
+endif()
+foreach(plugin kw_basis_monomial kw_basis_hermite kw_basis_gaussian kw_basis_fourier
+        kw_model_linear kw_model_bilinear kw_model_nonlinear kw_model_ssm)
+    if(TARGET ${plugin})
+        add_dependencies(test_export_cli ${plugin})
+    endif()
+endforeach()

@@ -55,6 +55,9 @@ void checkRequest(const SweepRequest& r, const PluginLookup& plugins) {
         if (!(lambda >= 0.0) || !std::isfinite(lambda))
             throw InputError("sweep: ridge (λ) values must be finite and >= 0, got " +
                              std::to_string(lambda));
+    if (r.shard.count < 1 || r.shard.index < 1 || r.shard.index > r.shard.count)
+        throw InputError("sweep: the shard must be I/N with 1 <= I <= N, got " +
+                         std::to_string(r.shard.index) + "/" + std::to_string(r.shard.count));
 }
 
 /// The cells in the documented order: delays, model, basis, degree, λ; baselines last per d.
@@ -97,6 +100,8 @@ std::vector<SweepCell> planCells(const SweepRequest& r, const PluginLookup& plug
         if (r.ssmBaseline)
             addBaseline(r.baselineModel);
     }
+    for (std::size_t k = 0; k < cells.size(); ++k)
+        cells[k].position = k;
     return cells;
 }
 
@@ -171,6 +176,34 @@ nlohmann::json optionalJson(const std::optional<double>& v) {
 }
 
 } // namespace
+
+std::vector<SweepCell> planSweepCells(const SweepRequest& request, const PluginLookup& plugins) {
+    checkRequest(request, plugins);
+    return planCells(request, plugins);
+}
+
+std::vector<std::size_t> shardPositions(std::size_t totalCells, SweepShard shard) {
+    std::vector<std::size_t> positions;
+    if (shard.count < 1 || shard.index < 1 || shard.index > shard.count)
+        return positions;
+    for (std::size_t k = std::size_t(shard.index - 1); k < totalCells; k += std::size_t(shard.count))
+        positions.push_back(k);
+    return positions;
+}
+
+void markBestCells(std::vector<SweepCell>& cells) {
+    std::map<GroupKey, SweepCell*> leaders;
+    for (SweepCell& cell : cells) {
+        cell.best = cell.baseline && cell.validationNrmse().has_value();
+        if (cell.baseline || !cell.validationNrmse())
+            continue;
+        SweepCell*& leader = leaders[groupOf(cell)];
+        if (!leader || ranksBefore(cell, *leader))
+            leader = &cell;
+    }
+    for (auto& [key, leader] : leaders)
+        leader->best = true;
+}
 
 std::vector<std::size_t> largestFirst(const Session& session, const SweepRequest& request,
                                       const PluginLookup& plugins, const MachineRate& cellRate,
@@ -302,6 +335,13 @@ SweepResult runSweep(const Session& session, const SweepRequest& request,
     SweepResult result;
     result.request = request;
     result.cells = planCells(request, plugins);
+    result.totalCells = result.cells.size();
+    if (request.shard.count > 1) { // this shard's cells only, dealt round-robin
+        std::vector<SweepCell> mine;
+        for (const std::size_t k : shardPositions(result.cells.size(), request.shard))
+            mine.push_back(std::move(result.cells[k]));
+        result.cells = std::move(mine);
+    }
 
     // One budget for all cells, so that parallel fits together stay inside the machine.
     std::unique_ptr<MemoryBudget> ownBudget;
@@ -363,11 +403,9 @@ SweepResult runSweep(const Session& session, const SweepRequest& request,
             progress(done, total, cell.label());
     }, cancel);
 
-    for (auto& cell : result.cells)
-        cell.best = cell.baseline && cell.validationNrmse().has_value();
-    for (auto& [key, leader] : leaders)
-        if (leader)
-            leader->best = true;
+    // The leaders above only decide which models to keep; the marks are markBestCells', the
+    // one ranking a merged sharded sweep uses too (the same cells under a total order).
+    markBestCells(result.cells);
 
     if (cancel && cancel->load()) {
         result.cancelled = true;

@@ -19,6 +19,13 @@ namespace koopman {
 
 class MemoryBudget;
 
+/// @brief One of `count` shards of a sweep (docs/cluster.md): the cells at positions
+/// k = index−1, index−1+count, … of the documented order (round-robin).
+struct SweepShard {
+    int index = 1; ///< I, 1-based
+    int count = 1; ///< N; 1: the whole sweep
+};
+
 /// @brief What `koopman-cli sweep` asks for.
 struct SweepRequest {
     std::vector<std::string> bases;  ///< basis plugin ids
@@ -45,6 +52,9 @@ struct SweepRequest {
     /// Ridge, rollout, SSM order and extra basis parameters (seed, sigma) shared by every
     /// cell; model, basis, degree and delays are set per cell.
     ModelConfig common;
+    /// Fit only this shard's cells (SweepParts.h). Not part of toJson: every shard of a
+    /// sweep has the same grid.
+    SweepShard shard;
 };
 
 /// @brief One combination of the sweep: its fit on all training data, with the validation
@@ -58,6 +68,7 @@ struct SweepCell {
     bool ridgeSwept = false; ///< the sweep has a λ grid: the label names λ
     bool baseline = false;
     bool best = false;  ///< the selected degree of its (basis, model, delays) group
+    std::size_t position = 0; ///< its place in the documented order of the whole grid
     /// runFit with validationFraction F: train/test numbers of the fit on all training data
     /// (equal to `fit`'s), and `validation` of the hold-out fit. `model` is kept only for
     /// the best cells and the baselines (what a report's traces need).
@@ -77,6 +88,7 @@ struct SweepResult {
     SweepRequest request;
     std::vector<SweepCell> cells;
     bool cancelled = false;  ///< true when the cancel flag stopped it (cells are then partial)
+    std::size_t totalCells = 0; ///< cells of the whole grid (more than `cells` for a shard)
     double seconds = 0.0;    ///< wall time of the whole sweep
 
     /// The baseline cell with `delays` delays, or null.
@@ -106,6 +118,20 @@ using SweepProgress = std::function<void(int done, int total, const std::string&
 [[nodiscard]] SweepResult runSweep(const Session& session, const SweepRequest& request,
                                    const PluginLookup& plugins, const SweepProgress& progress = {},
                                    CancelFlag cancel = nullptr, MemoryBudget* budget = nullptr);
+
+/// The cells of a request in the documented order (delays, model, basis, degree, λ; the
+/// baseline after the Koopman cells of its delay count), not yet fitted, `position` set.
+/// Throws InputError for a bad request, as runSweep.
+[[nodiscard]] std::vector<SweepCell> planSweepCells(const SweepRequest& request,
+                                                    const PluginLookup& plugins);
+
+/// The positions (into planSweepCells) that `shard` fits: k with k mod count = index − 1.
+[[nodiscard]] std::vector<std::size_t> shardPositions(std::size_t totalCells, SweepShard shard);
+
+/// Sets every cell's `best` as runSweep does: a baseline with a validation NRMSE, and in each
+/// (basis, model, delays) group the cell that ranks first (lowest validation NRMSE, then the
+/// lower degree, then the larger λ; a cell without one never wins).
+void markBestCells(std::vector<SweepCell>& cells);
 
 /// The order in which runSweep starts `cells` (positions into it): the largest estimated work
 /// (assessFit's flops at `cellRate`) first, cells of equal cost in their documented order.

@@ -18,5 +18,6 @@ int runAnalyzeCommand(const QStringList& arguments);
 int runRigCommand(const QStringList& arguments);
 int runRecordCommand(const QStringList& arguments);
 int runExportCommand(const QStringList& arguments);
+int runMergeCommand(const QStringList& arguments);
 
 } // namespace kwcli

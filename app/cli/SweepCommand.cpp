@@ -3,12 +3,14 @@
 #include "cli/Commands.h"
 #include "cli/ParameterOptions.h"
 #include "cli/ProgressLine.h"
-#include "report/ReportWriter.h"
-#include "report/SweepTables.h"
+#include "cli/SweepOutput.h"
 #include "registry/HostMachineRate.h"
 
+#include "koopman/BuildInfo.h"
 #include "koopman/Error.h"
+#include "koopman/data/SessionIo.h"
 #include "koopman/evaluation/Sweep.h"
+#include "koopman/evaluation/SweepParts.h"
 #include "koopman/models/ModelConfig.h"
 
 #include <QCommandLineParser>
@@ -50,6 +52,11 @@ void addSweepOptions(QCommandLineParser& p, const ParameterOptions& parameters) 
     opt("validation", "Held-out fraction F of every training part, 0 < F < 1 (default 0.2).",
         "F");
     opt("report", "Write tables, CSV/JSON and figures into DIR.", "DIR");
+    opt("shard", "Fit only shard I of N: the cells at positions I-1, I-1+N, ... of the "
+                 "documented order (a cluster's array task; docs/cluster.md). Needs --out.",
+        "I/N");
+    opt("out", "With --shard: write the shard's cells (and its best models) to PART.json "
+               "for koopman-cli merge.", "PART.json");
     opt("jobs", "Cells fitted in parallel (default: all cores).", "N");
     opt("max-memory", "Memory budget shared by all parallel fits (bytes, K/M/G suffix).",
         "BYTES");
@@ -98,6 +105,18 @@ std::vector<double> ridgeList(const QString& text) {
         values.push_back(lambda);
     }
     return values;
+}
+
+/// "I/N" with 1 <= I <= N.
+koopman::SweepShard shardOption(const QString& text) {
+    const QStringList parts = text.split(QLatin1Char('/'));
+    bool okIndex = false, okCount = false;
+    const int index = parts.size() == 2 ? parts[0].toInt(&okIndex) : 0;
+    const int count = parts.size() == 2 ? parts[1].toInt(&okCount) : 0;
+    if (!okIndex || !okCount || count < 1 || index < 1 || index > count || count > 100000)
+        throw CliError("--shard: expected I/N with 1 <= I <= N (e.g. 2/8), got '" +
+                       text.toStdString() + "'");
+    return {index, count};
 }
 
 koopman::SweepRequest requestFrom(const QCommandLineParser& p, const ParameterOptions& parameters,
@@ -160,36 +179,44 @@ koopman::SweepRequest requestFrom(const QCommandLineParser& p, const ParameterOp
         for (const int delays : {r.delaysFrom, r.delaysTo})
             checkAgainstSchema(*model, "delays", delays, "delays");
     parameters.applyToSweep(p, modelEntries, basisEntries, r.common);
+    const bool shard = p.isSet(QStringLiteral("shard"));
+    if (shard)
+        r.shard = shardOption(p.value(QStringLiteral("shard")));
+    if (shard != p.isSet(QStringLiteral("out")))
+        throw CliError(shard ? "--shard needs --out PART.json (the part koopman-cli merge reads)"
+                             : "--out is the part of a shard: give --shard I/N with it");
+    if (shard && p.isSet(QStringLiteral("report")))
+        throw CliError("--report: a shard writes only its part (--out); the report comes from "
+                       "koopman-cli merge PART.json... --report DIR");
     return r;
 }
 
-std::string scoreText(const koopman::PartSetScore& score, koopman::FitStatus status) {
-    return kw::nrmseText(score, status);
-}
-
-void printTable(const koopman::SweepResult& result) {
-    std::printf("%-16s %-10s %6s %3s %8s %8s %10s %10s %10s %4s %s\n", "basis", "model", "degree",
-                "d", "N_h", "N", "validation", "train", "test", "best", "status");
-    for (const auto& c : result.cells) {
-        const auto& o = c.outcome;
-        const std::string valid = o.validation
-                                      ? scoreText(*o.validation, o.status)
-                                      : std::string(koopman::toString(o.status));
-        const auto dim = [](const std::optional<std::uint64_t>& v) {
-            return v ? std::to_string(*v) : std::string("-");
-        };
-        std::string status = koopman::toString(o.status);
-        if (o.route == koopman::FitRoute::Kernel)
-            status += " (kernel route)";
-        if (!o.reason.empty())
-            status += ": " + o.reason;
-        std::printf("%-16s %-10s %6s %3d %8s %8s %10s %10s %10s %4s %s\n",
-                    c.baseline ? "-" : c.basis.c_str(), kw::modelDisplayName(c.model).c_str(),
-                    c.baseline ? "-" : std::to_string(c.degree).c_str(), c.delays,
-                    dim(o.dims.basisDim).c_str(), dim(o.dims.liftedDim).c_str(), valid.c_str(),
-                    scoreText(o.train, o.status).c_str(), scoreText(o.test, o.status).c_str(),
-                    c.best ? "*" : "", status.c_str());
+/// A shard's PART.json (koopman::sweepPartJson), written atomically, and a one-line summary.
+int writePart(const koopman::SweepResult& result, const koopman::Session& session,
+              const QCommandLineParser& parser, const QStringList& arguments) {
+    if (result.cancelled)
+        throw CliError("the shard was cancelled: no part written");
+    const QString out = parser.value(QStringLiteral("out"));
+    const nlohmann::json part = koopman::sweepPartJson(
+        result, session, sessionIdentity(session, parser.positionalArguments().at(1)), KW_VERSION,
+        commandLine(arguments).toStdString());
+    try {
+        koopman::writeFileAtomically(out.toStdString(), part.dump() + "\n");
+    } catch (const std::exception& e) {
+        throw CliError("--out: cannot write " + out.toStdString() + ": " + e.what());
     }
+    const std::string shard = std::to_string(result.request.shard.index) + "/" +
+                              std::to_string(result.request.shard.count);
+    if (parser.isSet(QStringLiteral("json")))
+        printJson({{"shard", shard},
+                   {"cells", result.cells.size()},
+                   {"cells_total", result.totalCells},
+                   {"out", out.toStdString()},
+                   {"seconds", result.seconds}});
+    else
+        std::printf("shard %s: %zu of %zu cells -> %s\n", shard.c_str(), result.cells.size(),
+                    result.totalCells, out.toLocal8Bit().constData());
+    return 0;
 }
 
 } // namespace
@@ -201,7 +228,6 @@ int runSweepCommand(const QStringList& arguments) {
     QCommandLineParser parser;
     addSweepOptions(parser, parameters);
     parseOrThrow(parser, arguments, 1, 1);
-    const bool json = parser.isSet(QStringLiteral("json"));
     const bool quiet = parser.isSet(QStringLiteral("quiet"));
 
     const koopman::SweepRequest request = requestFrom(parser, parameters, *registry);
@@ -223,30 +249,9 @@ int runSweepCommand(const QStringList& arguments) {
         throw CliError(e.what());
     }
 
-    nlohmann::json document = result.toJson();
-    if (parser.isSet(QStringLiteral("report"))) {
-        kw::ReportOptions options;
-        options.folder = QDir(parser.value(QStringLiteral("report"))).absolutePath().toStdString();
-        options.commandLine = commandLine(arguments).toStdString();
-        kw::ReportFiles files;
-        try {
-            files = kw::writeReport(result, session, options);
-        } catch (const koopman::InputError& e) {
-            throw CliError(e.what());
-        }
-        for (const auto& w : files.warnings)
-            printError(QStringLiteral("warning: ") + QString::fromStdString(w));
-        // With --json stdout holds only the JSON document: the path goes there as "report".
-        document["report"] = files.folder.string();
-    }
-    if (json) {
-        printJson(document);
-    } else {
-        printTable(result);
-        if (document.contains("report"))
-            std::printf("report: %s\n", document["report"].get<std::string>().c_str());
-    }
-    return 0;
+    if (request.shard.count > 1 || parser.isSet(QStringLiteral("out")))
+        return writePart(result, session, parser, arguments);
+    return writeSweepOutcome(result, session, parser, arguments);
 }
 
 } // namespace kwcli

@@ -33,6 +33,8 @@ const Command kCommands[] = {
     {"excite", "print the excitation of METHOD.md section 9 as CSV", false, kwcli::runExciteCommand},
     {"simulate", "record a session from the virtual soft2d or soft3d rig", false, kwcli::runSimulateCommand},
     {"sweep", "Algorithm 1: every basis x model x degree, best degree, report", true, kwcli::runSweepCommand},
+    {"merge", "merge the PART.json of every shard of a sweep: results and report", true,
+     kwcli::runMergeCommand},
     {"fit", "fit one model and score it on the training and test parts", false, kwcli::runFitCommand},
     {"predict", "free-run a saved model (MODEL.json) on a session's runs", false, kwcli::runPredictCommand},
     {"analyze", "modes, frequency response, horizon curve and residuals of a saved model", false,

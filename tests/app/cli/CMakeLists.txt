@@ -62,3 +62,17 @@ foreach(plugin kw_basis_monomial kw_basis_hermite kw_basis_gaussian kw_basis_fou
         add_dependencies(test_export_cli ${plugin})
     endif()
 endforeach()
+
+# Sweeps on a cluster (docs/cluster.md): 3 shards merged equal the unsharded sweep's report
+# byte for byte apart from timings; the merge's refusals; the Slurm script's dry run.
+kw_add_test(test_sweep_shard_cli SOURCES SweepShardCliTest.cpp LIBS nlohmann_json::nlohmann_json
+            LABELS app cli TIMEOUT 1200)
+target_compile_definitions(test_sweep_shard_cli PRIVATE KW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+if(TARGET koopman-cli)
+    add_dependencies(test_sweep_shard_cli koopman-cli)
+endif()
+foreach(plugin kw_basis_monomial kw_basis_hermite kw_model_linear kw_model_bilinear kw_model_ssm)
+    if(TARGET ${plugin})
+        add_dependencies(test_sweep_shard_cli ${plugin})
+    endif()
+endforeach()

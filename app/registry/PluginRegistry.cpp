@@ -32,6 +32,18 @@ QString binaryDir() {
     return QFileInfo(QStringLiteral("/proc/self/exe")).canonicalFilePath().section('/', 0, -2);
 }
 
+/// The built-in plugin folders, in search order. An installed binary (one with its install
+/// folder `<bin>/../lib/koopman-workbench/plugins` next to it, as the .deb lays it out) uses
+/// that folder only: the build tree it was compiled in may be gone, or hold another
+/// version's plugins that would take the built-in ids first.
+QStringList builtInDirs() {
+    const QString installed = QDir::cleanPath(binaryDir() + QStringLiteral("/../") +
+                                              QStringLiteral(KW_INSTALL_PLUGIN_SUBDIR));
+    if (QFileInfo(installed).isDir())
+        return {installed};
+    return {QDir::cleanPath(QStringLiteral(KW_BUILD_PLUGIN_DIR)), installed};
+}
+
 } // namespace
 
 void quietPluginLoaderLogging() {
@@ -55,9 +67,7 @@ QStringList PluginRegistry::searchPath() const {
     const QString env = qEnvironmentVariable("KOOPMAN_PLUGIN_PATH");
     if (!env.isEmpty())
         dirs += env.split(QLatin1Char(':'), Qt::SkipEmptyParts);
-    dirs << QStringLiteral(KW_BUILD_PLUGIN_DIR);
-    dirs << QDir(binaryDir() + QStringLiteral("/../") + QStringLiteral(KW_INSTALL_PLUGIN_SUBDIR))
-                .absolutePath();
+    dirs += builtInDirs();
     dirs.removeDuplicates();
     return dirs;
 }
@@ -66,11 +76,7 @@ void PluginRegistry::load() {
     if (loaded_)
         return;
     loaded_ = true;
-    const QStringList builtIns{
-        QDir::cleanPath(QStringLiteral(KW_BUILD_PLUGIN_DIR)),
-        QDir::cleanPath(QDir(binaryDir() + QStringLiteral("/../") +
-                             QStringLiteral(KW_INSTALL_PLUGIN_SUBDIR))
-                            .absolutePath())};
+    const QStringList builtIns = builtInDirs();
     const QStringList dirs = searchPath();
     // Built-ins first, so that no folder of the user's can take their ids.
     for (const QString& dir : dirs)
@@ -90,7 +96,8 @@ void PluginRegistry::loadFolder(const QString& dir, bool builtIn) {
     const QDir folder(dir);
     if (!folder.exists())
         return;
-    const QFileInfoList files = folder.entryInfoList(QDir::Files | QDir::NoDotAndDotDot, QDir::Name);
+    const QFileInfoList files =
+        folder.entryInfoList(QDir::Files | QDir::NoDotAndDotDot, QDir::Name);
     for (const QFileInfo& file : files)
         if (QLibrary::isLibrary(file.fileName()))
             loadFile(file.absoluteFilePath(), builtIn);
@@ -144,8 +151,8 @@ void PluginRegistry::loadFile(const QString& path, bool builtIn) {
             const QString line =
                 QStringLiteral("plugin %1 has the %2 id '%3' of the built-in %4; the built-in "
                                "is used and %1 is skipped")
-                    .arg(path, QString::fromStdString(meta.kind),
-                         QString::fromStdString(meta.id), it->second.path);
+                    .arg(path, QString::fromStdString(meta.kind), QString::fromStdString(meta.id),
+                         it->second.path);
             warnings_ << line;
             reject(path, QStringLiteral("%1 id '%2' is a built-in's (%3); a built-in is never "
                                         "replaced")

@@ -40,8 +40,9 @@ struct PluginEntry {
 /// Search order (first found wins; a later plugin with an id already taken is skipped as a
 /// duplicate): the directories given to the constructor (`--plugin-dir`), the entries of
 /// KOOPMAN_PLUGIN_PATH, the build tree's plugins/ folder, and the install folder next to the
-/// binary (`<bin>/../lib/koopman-workbench/plugins`). Never the working directory: a
-/// relative entry is resolved against nothing and skipped.
+/// binary (`<bin>/../lib/koopman-workbench/plugins`); an installed binary (that folder
+/// exists) leaves the build tree out. Never the working directory: a relative entry is
+/// resolved against nothing and skipped.
 ///
 /// A built-in (a plugin of the last two folders) is never replaced: the built-in folders are
 /// loaded first, and a plugin elsewhere with a built-in's id is skipped, with a warning

@@ -10,17 +10,13 @@
 ///                     "min": 1, "max": 12, "description": "..." } ] }
 /// ```
 #include "koopman/schema/ParameterSchema.h"
+#include "koopman/schema/PluginApiVersion.h" // a plugin whose apiVersion differs is skipped
 
 #include <nlohmann/json.hpp>
 
 #include <string>
 
 namespace koopman {
-
-/// The plugin API this build speaks; a plugin whose `apiVersion` differs is skipped. 2: the
-/// factories gained the kernel-route virtuals (createKernel, kernelRouteEstimate,
-/// createKernelRoute), so a plugin built against 1 has another vtable and must not load.
-constexpr int kPluginApiVersion = 2;
 
 struct PluginMetadata {
     std::string id;

@@ -39,6 +39,12 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
 set(KW_PLUGIN_OUTPUT_DIR "${CMAKE_BINARY_DIR}/plugins")
 set(KW_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/koopman-workbench/plugins")
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+# Everything installed belongs to the `runtime` component (the koopman-workbench .deb) unless
+# it says otherwise; the SDK for outside plugins is the `dev` component (packaging/sdk).
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME runtime)
+# `cpack` packs the tree as it was built and never builds it first (its preinstall step
+# would otherwise rebuild `all`, tests included, while the package test runs beside others).
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 
 if(NOT KW_CORE_ONLY)
     set(CMAKE_AUTOMOC ON)
@@ -79,11 +85,12 @@ if(KW_CORE_ONLY)
 endif()
 add_subdirectory(plugins)
 add_subdirectory(app)
+# Before the tests: the package suites read what packaging/ installs (KW_SDK_HEADERS, …).
+add_subdirectory(packaging)
 if(KW_BUILD_TESTS OR KW_BUILD_BENCH)
     enable_testing()
     add_subdirectory(tests)
 endif()
-add_subdirectory(packaging)
 
 # kw_runtime: what a user runs (the CLI, the GUI, every plugin) without the tests.
 get_property(kw_plugin_targets GLOBAL PROPERTY KW_PLUGIN_TARGETS)

@@ -36,7 +36,8 @@ function(kw_core_library name dir)
     # No QObject lives here: no moc (and the same compile lines with and without Qt, so the
     # core-only build shares the compiler cache).
     set_target_properties(${name} PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
-    install(TARGETS ${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+    # The runtime only: no unversioned .so link (nothing outside links these libraries).
+    install(TARGETS ${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} NAMELINK_SKIP)
 endfunction()
 
 # zlib (matio's own dependency): the .mat structure check inflates compressed variables.

@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # Installs the Debian packages Koopman Workbench needs, only those that are missing
 # (idempotent: a no-op, without even apt-get update, when everything is present).
+# dpkg-dev (dpkg-shlibdeps) and file are what `cpack -G DEB` needs, appstream validates the
+# AppStream metadata (tests/package).
 # Usage: packaging/install-deps.sh [--firmware] [--fuzz]
 #   --firmware adds the AVR toolchain, --fuzz clang (libFuzzer, packaging/fuzz.sh)
 set -euo pipefail
 packages=(build-essential cmake pkg-config git ccache
           qt6-base-dev qt6-serialport-dev qt6-svg-dev libqcustomplot-dev
           libeigen3-dev nlohmann-json3-dev libmatio-dev zlib1g-dev libbenchmark-dev
-          libopenblas-dev liblapacke-dev)
+          libopenblas-dev liblapacke-dev
+          dpkg-dev file appstream)
 for flag in "$@"; do
     case "$flag" in
         --firmware) packages+=(gcc-avr avr-libc arduino-core-avr) ;;

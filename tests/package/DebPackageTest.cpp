@@ -247,11 +247,17 @@ private slots:
             kwpackage::run(gui, {QStringLiteral("--version")}, kwpackage::installedEnvironment());
         QVERIFY2(version.out.contains(kVersion), qPrintable(version.describe));
         const QString shots = work_.filePath(QStringLiteral("shots"));
+        QProcessEnvironment env = kwpackage::installedEnvironment();
+        // In a sanitizer build this start is a smoke test of the installed binary; the GUI's
+        // own leaks are checked in process by tests/gui, not through the window system's.
+        if (env.contains(QStringLiteral("ASAN_OPTIONS")))
+            env.insert(QStringLiteral("ASAN_OPTIONS"), env.value(QStringLiteral("ASAN_OPTIONS")) +
+                                                           QStringLiteral(":detect_leaks=0"));
         const Run start =
             kwpackage::run(gui,
                            {installed(QStringLiteral(KW_DATA_SUBDIR "/demo-session")),
                             QStringLiteral("--screenshots"), shots, QStringLiteral("--quit")},
-                           kwpackage::installedEnvironment());
+                           env);
         QVERIFY2(start.exitCode == 0, qPrintable(start.describe));
         for (const char* panel : {"window", "session", "model-setup"}) {
             const QImage image(

@@ -33,11 +33,21 @@ std::string timeRefusal(const GuardVerdict& v, const MachineRate& rate, double m
     const char* whose = rate.source == "nominal"              ? "the nominal"
                         : rate.source == "KOOPMAN_FLOPS_RATE" ? "KOOPMAN_FLOPS_RATE's"
                                                               : "this machine's measured";
-    char text[256];
+    // Durations in the units a person reads ("about 6 h", "10 min"), never "2.06e+07 s".
+    std::string limit = durationInWords(maxSeconds);
+    if (maxSeconds < 1.0) {
+        char small[32];
+        std::snprintf(small, sizeof small, "%.2g s", maxSeconds);
+        limit = small;
+    } else if (limit.rfind("about ", 0) == 0) {
+        limit.erase(0, 6); // a limit is exact: "10 min", not "about 10 min"
+    }
+    char text[320];
     std::snprintf(text, sizeof text,
-                  "fit needs about %.3g floating-point operations, %.0f s at %s "
-                  "%.3g GFLOP/s, over the time limit of %.0f s",
-                  v.estimate.flops, v.seconds, whose, rate.flopsPerSecond / 1e9, maxSeconds);
+                  "fit needs about %.3g floating-point operations, %s at %s "
+                  "%.3g GFLOP/s, over the time limit of %s",
+                  v.estimate.flops, durationInWords(v.seconds).c_str(), whose,
+                  rate.flopsPerSecond / 1e9, limit.c_str());
     return std::string(text) + " (" + dimensionsText(v.dims) +
            "); use a smaller degree or a sparser basis (sparse-fourier), or raise the time limit";
 }
@@ -117,15 +127,15 @@ GuardVerdict assessFit(const FitSizes& sizes, const FitRequest& request,
     const detail::PreparedFit fit =
         detail::prepareFit(request.config, sizes.inputs, sizes.outputs, plugins);
     const ModelDimensions dims = fit.model->dimensions(fit.config, fit.basis);
-    GuardVerdict v = judge(request, budget, dims,
-                           fit.model->estimate(fit.config, dims, sizes.trainingPairs,
-                                               sizes.evaluatedSamples));
+    GuardVerdict v =
+        judge(request, budget, dims,
+              fit.model->estimate(fit.config, dims, sizes.trainingPairs, sizes.evaluatedSamples));
     if (!v.refused())
         return v;
     // The kernel route (docs/kernel-route.md) only where the feature route is refused, so
     // that every fit the features can do keeps its numbers.
-    const auto kernel = fit.model->kernelRouteEstimate(fit.config, fit.basis,
-                                                       sizes.trainingPairs, sizes.evaluatedSamples);
+    const auto kernel = fit.model->kernelRouteEstimate(fit.config, fit.basis, sizes.trainingPairs,
+                                                       sizes.evaluatedSamples);
     if (!kernel)
         return v;
     GuardVerdict k = judge(request, budget, dims, *kernel);

@@ -60,8 +60,8 @@ void checkRequest(const SweepRequest& r, const PluginLookup& plugins) {
 /// The cells in the documented order: delays, model, basis, degree, λ; baselines last per d.
 std::vector<SweepCell> planCells(const SweepRequest& r, const PluginLookup& plugins) {
     std::vector<SweepCell> cells;
-    const std::vector<double> ridges = r.ridges.empty() ? std::vector<double>{r.common.ridge}
-                                                        : r.ridges;
+    const std::vector<double> ridges =
+        r.ridges.empty() ? std::vector<double>{r.common.ridge} : r.ridges;
     for (int d = r.delaysFrom; d <= r.delaysTo; ++d) {
         bool baselineDone = false;
         const auto addBaseline = [&](const std::string& id) {
@@ -164,10 +164,73 @@ bool ranksBefore(const SweepCell& a, const SweepCell& b) {
 
 using GroupKey = std::tuple<std::string, std::string, int>;
 
-GroupKey groupOf(const SweepCell& c) { return GroupKey{c.basis, c.model, c.delays}; }
+GroupKey groupOf(const SweepCell& c) {
+    return GroupKey{c.basis, c.model, c.delays};
+}
 
 nlohmann::json optionalJson(const std::optional<double>& v) {
     return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+/// The guard's word on every cell at `cellRate`: its estimated flops and, when it would be
+/// refused (or its plugin rejects it), why.
+std::vector<PlannedCell> assessCells(const Session& session, const SweepRequest& request,
+                                     const PluginLookup& plugins, const MachineRate& cellRate,
+                                     const std::vector<SweepCell>& cells,
+                                     const MemoryBudget* budget) {
+    std::vector<PlannedCell> planned;
+    planned.reserve(cells.size());
+    for (const SweepCell& cell : cells) {
+        PlannedCell p{cell, 0.0, {}};
+        try {
+            const GuardVerdict v =
+                assessFit(session, fitRequestOf(cell, request, cellRate), plugins, budget);
+            p.work = v.estimate.flops;
+            if (v.refused())
+                p.refusal = v.reason;
+        } catch (const std::exception& e) {
+            p.refusal = e.what(); // a cell its plugin rejects fails at once: zero work
+        } catch (...) {
+            p.refusal = "the guard could not estimate this cell";
+        }
+        planned.push_back(std::move(p));
+    }
+    return planned;
+}
+
+std::vector<std::size_t> orderByWork(const std::vector<PlannedCell>& planned) {
+    std::vector<std::size_t> order(planned.size());
+    for (std::size_t i = 0; i < order.size(); ++i)
+        order[i] = i;
+    // Stable: cells of equal cost keep the documented order.
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return planned[a].work > planned[b].work;
+    });
+    return order;
+}
+
+/// What the progress weighs a cell by: a refused cell ends at once, so it is no work.
+double progressWork(const PlannedCell& p) {
+    return p.refusal.empty() ? p.work : 0.0;
+}
+
+/// Cells and BLAS threads share the cores: w parallel cells run on ⌊cores / w⌋ BLAS threads
+/// each (never more than the BLAS would use alone), so the sweep never oversubscribes the
+/// machine and a sweep of one cell at a time uses every core. The machine's rate was
+/// measured on every core; a cell gets its share of it.
+struct CellShare {
+    int threads = 1;
+    MachineRate rate;
+};
+
+CellShare cellShareOf(const SweepRequest& request, std::size_t cellCount) {
+    const int workers =
+        std::max(1, std::min(workerCount(request.jobs), static_cast<int>(cellCount)));
+    CellShare share;
+    share.threads = std::min(blasThreads(), blasThreadsPerCell(workerCount(0), workers));
+    share.rate = request.rate;
+    share.rate.flopsPerSecond *= double(share.threads) / double(std::max(1, workerCount(0)));
+    return share;
 }
 
 } // namespace
@@ -176,23 +239,21 @@ std::vector<std::size_t> largestFirst(const Session& session, const SweepRequest
                                       const PluginLookup& plugins, const MachineRate& cellRate,
                                       const std::vector<SweepCell>& cells,
                                       const MemoryBudget* budget) {
-    std::vector<double> flops(cells.size(), 0.0);
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-        try {
-            flops[i] = assessFit(session, fitRequestOf(cells[i], request, cellRate), plugins,
-                                 budget)
-                           .estimate.flops;
-        } catch (...) {
-            flops[i] = 0.0; // a cell its plugin rejects fails at once: no need to start it early
-        }
-    }
-    std::vector<std::size_t> order(cells.size());
-    for (std::size_t i = 0; i < order.size(); ++i)
-        order[i] = i;
-    // Stable: cells of equal cost keep the documented order.
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return flops[a] > flops[b]; });
-    return order;
+    return orderByWork(assessCells(session, request, plugins, cellRate, cells, budget));
+}
+
+std::vector<PlannedCell> planSweep(const Session& session, const SweepRequest& request,
+                                   const PluginLookup& plugins, const MemoryBudget* budget) {
+    checkRequest(request, plugins);
+    const std::vector<SweepCell> cells = planCells(request, plugins);
+    return assessCells(session, request, plugins, cellShareOf(request, cells.size()).rate, cells,
+                       budget);
+}
+
+double SweepStatus::fraction() const {
+    if (totalWork > 0.0)
+        return std::clamp(doneWork / totalWork, 0.0, 1.0);
+    return total > 0 ? double(done) / double(total) : 0.0;
 }
 
 std::string SweepCell::label() const {
@@ -266,12 +327,13 @@ nlohmann::json SweepResult::toJson() const {
     for (const auto& c : cells) {
         results.push_back(cellJson(c));
         if (c.baseline)
-            baselines.push_back({{"model", c.model},
-                                 {"delays", c.delays},
-                                 {"order", c.outcome.dims.order ? nlohmann::json(*c.outcome.dims.order)
-                                                             : nlohmann::json(nullptr)},
-                                 {"train_nrmse", optionalJson(c.outcome.train.nrmse)},
-                                 {"test_nrmse", optionalJson(c.outcome.test.nrmse)}});
+            baselines.push_back(
+                {{"model", c.model},
+                 {"delays", c.delays},
+                 {"order", c.outcome.dims.order ? nlohmann::json(*c.outcome.dims.order)
+                                                : nlohmann::json(nullptr)},
+                 {"train_nrmse", optionalJson(c.outcome.train.nrmse)},
+                 {"test_nrmse", optionalJson(c.outcome.test.nrmse)}});
     }
     return {{"results", std::move(results)},
             {"baseline", std::move(baselines)},
@@ -295,8 +357,20 @@ nlohmann::json toJson(const SweepRequest& r) {
 }
 
 SweepResult runSweep(const Session& session, const SweepRequest& request,
-                     const PluginLookup& plugins, const SweepProgress& progress,
-                     CancelFlag cancel, MemoryBudget* budget) {
+                     const PluginLookup& plugins, const SweepProgress& progress, CancelFlag cancel,
+                     MemoryBudget* budget) {
+    SweepMonitor monitor;
+    if (progress)
+        monitor = [&progress](const SweepStatus& s) {
+            if (!s.finished.empty())
+                progress(s.done, s.total, s.finished);
+        };
+    return runSweepWithStatus(session, request, plugins, monitor, std::move(cancel), budget);
+}
+
+SweepResult runSweepWithStatus(const Session& session, const SweepRequest& request,
+                               const PluginLookup& plugins, const SweepMonitor& monitor,
+                               CancelFlag cancel, MemoryBudget* budget) {
     checkRequest(request, plugins);
     const auto started = Clock::now();
     SweepResult result;
@@ -313,55 +387,66 @@ SweepResult runSweep(const Session& session, const SweepRequest& request,
         budget = ownBudget.get();
     }
 
-    const int total = static_cast<int>(result.cells.size());
-    int done = 0;
-    std::mutex mutex; // guards done, leaders, the progress callback and model handovers
+    std::mutex mutex; // guards status, leaders, the monitor and model handovers
     std::map<GroupKey, SweepCell*> leaders;
     std::vector<char> ran(result.cells.size(), 0);
 
-    // Cells and BLAS threads share the cores: w parallel cells run on ⌊cores / w⌋ BLAS
-    // threads each (never more than the BLAS would use alone), so the sweep never
-    // oversubscribes the machine and a sweep of one cell at a time uses every core.
-    const int workers = std::max(
-        1, std::min(workerCount(request.jobs), static_cast<int>(result.cells.size())));
-    const int cellThreads = std::min(blasThreads(), blasThreadsPerCell(workerCount(0), workers));
-    const ScopedBlasThreads cellBlasThreads(cellThreads);
-    // The machine's rate was measured on every core; a cell gets its share of them.
-    MachineRate cellRate = request.rate;
-    cellRate.flopsPerSecond *= double(cellThreads) / double(std::max(1, workerCount(0)));
+    const CellShare share = cellShareOf(request, result.cells.size());
+    const ScopedBlasThreads cellBlasThreads(share.threads);
 
     // One runFit per cell does both fits of METHOD.md §8: the hold-out fit that ranks the
     // degree (test parts never take part) and the fit on all training data whose numbers
     // the cell reports. Only the current leader of each group keeps its model, so a wide
     // sweep never holds every fitted model at once.
     // Largest first, so that the sweep does not end on one long cell while the other
-    // workers idle; the result keeps the documented order.
-    const std::vector<std::size_t> order = largestFirst(session, request, plugins, cellRate,
-                                                        result.cells, budget);
-    parallelFor(order.size(), request.jobs, [&](std::size_t position) {
-        const std::size_t i = order[position];
-        SweepCell& cell = result.cells[i];
-        cell.outcome =
-            guardedFit(session, fitRequestOf(cell, request, cellRate), plugins, budget, cancel);
-
-        const std::lock_guard<std::mutex> lock(mutex);
-        ran[i] = 1;
-        if (!cell.baseline) {
-            SweepCell*& leader = leaders[groupOf(cell)];
-            if (!cell.validationNrmse()) {
-                cell.outcome.model.reset();
-            } else if (!leader || ranksBefore(cell, *leader)) {
-                if (leader)
-                    leader->outcome.model.reset();
-                leader = &cell;
-            } else {
-                cell.outcome.model.reset();
+    // workers idle; the result keeps the documented order. The same estimates weigh the
+    // progress.
+    const std::vector<PlannedCell> planned =
+        assessCells(session, request, plugins, share.rate, result.cells, budget);
+    const std::vector<std::size_t> order = orderByWork(planned);
+    SweepStatus status;
+    status.total = static_cast<int>(result.cells.size());
+    for (const PlannedCell& p : planned)
+        status.totalWork += progressWork(p);
+    parallelFor(
+        order.size(), request.jobs,
+        [&](std::size_t position) {
+            const std::size_t i = order[position];
+            SweepCell& cell = result.cells[i];
+            const std::string label = cell.label();
+            if (monitor) {
+                const std::lock_guard<std::mutex> lock(mutex);
+                status.running.push_back(label);
+                status.finished.clear();
+                monitor(status);
             }
-        }
-        ++done;
-        if (progress)
-            progress(done, total, cell.label());
-    }, cancel);
+            cell.outcome = guardedFit(session, fitRequestOf(cell, request, share.rate), plugins,
+                                      budget, cancel);
+
+            const std::lock_guard<std::mutex> lock(mutex);
+            ran[i] = 1;
+            if (!cell.baseline) {
+                SweepCell*& leader = leaders[groupOf(cell)];
+                if (!cell.validationNrmse()) {
+                    cell.outcome.model.reset();
+                } else if (!leader || ranksBefore(cell, *leader)) {
+                    if (leader)
+                        leader->outcome.model.reset();
+                    leader = &cell;
+                } else {
+                    cell.outcome.model.reset();
+                }
+            }
+            ++status.done;
+            status.doneWork += progressWork(planned[i]);
+            const auto runningHere = std::find(status.running.begin(), status.running.end(), label);
+            if (runningHere != status.running.end())
+                status.running.erase(runningHere);
+            status.finished = label;
+            if (monitor)
+                monitor(status);
+        },
+        cancel);
 
     for (auto& cell : result.cells)
         cell.best = cell.baseline && cell.validationNrmse().has_value();

@@ -317,6 +317,47 @@ private slots:
         QVERIFY(std::count(labels.begin(), labels.end(), "ssm d=1") == 1);
     }
 
+    // The status of a running sweep: every cell starts (named among the running ones) and
+    // finishes once, and the work done is the sum of planSweep's estimates of the finished
+    // cells, ending at the total.
+    void statusNamesRunningCellsAndCountsEstimatedWork() {
+        SweepRequest r = smallRequest();
+        r.jobs = 2;
+        const std::vector<koopman::PlannedCell> planned = koopman::planSweep(session_, r, lookup_);
+        std::map<std::string, double> work;
+        double total = 0.0;
+        for (const koopman::PlannedCell& p : planned) {
+            const double w = p.refusal.empty() ? p.work : 0.0;
+            work[p.cell.label()] = w;
+            total += w;
+        }
+        QVERIFY(total > 0.0);
+        std::vector<koopman::SweepStatus> seen;
+        const SweepResult result = koopman::runSweepWithStatus(
+            session_, r, lookup_, [&](const koopman::SweepStatus& s) { seen.push_back(s); });
+        QCOMPARE(seen.size(), 2 * result.cells.size());
+        QCOMPARE(planned.size(), result.cells.size());
+        std::set<std::string> started;
+        double done = 0.0;
+        for (const koopman::SweepStatus& s : seen) {
+            QCOMPARE(s.total, int(planned.size()));
+            QVERIFY(std::abs(s.totalWork - total) <= 1e-9 * total);
+            QVERIFY(s.running.size() <= 2);
+            if (s.finished.empty()) {
+                QVERIFY(started.insert(s.running.back()).second); // started once
+            } else {
+                QVERIFY(started.count(s.finished) == 1);
+                QVERIFY(std::find(s.running.begin(), s.running.end(), s.finished) ==
+                        s.running.end());
+                done += work.at(s.finished);
+                QVERIFY(std::abs(s.doneWork - done) <= 1e-9 * total);
+            }
+        }
+        QCOMPARE(seen.back().done, int(planned.size()));
+        QVERIFY(seen.back().running.empty());
+        QVERIFY(std::abs(seen.back().fraction() - 1.0) < 1e-12);
+    }
+
     // Parallel cells share the cores with the BLAS: inside the sweep every cell sees
     // ⌊cores / workers⌋ BLAS threads, and the count a lone fit uses comes back afterwards.
     void parallelCellsShareTheCoresWithTheBlas() {

@@ -31,17 +31,17 @@ struct SweepRequest {
     /// λ values to sweep as one more grid dimension: Algorithm 1's hold-out picks the best
     /// (ρ, λ) of each basis, model and d. Empty: common.ridge alone (no λ in the labels).
     std::vector<double> ridges;
-    bool ssmBaseline = false;        ///< one SSM cell per delay count
+    bool ssmBaseline = false;          ///< one SSM cell per delay count
     std::string baselineModel = "ssm"; ///< plugin id of the baseline
-    double validationFraction = 0.2; ///< F of METHOD.md §8, in (0, 1)
-    int horizon = 0;                 ///< h-step-ahead NRMSE as well when > 0
-    double maxMemoryBytes = 0.0;     ///< 0: what the machine has available
+    double validationFraction = 0.2;   ///< F of METHOD.md §8, in (0, 1)
+    int horizon = 0;                   ///< h-step-ahead NRMSE as well when > 0
+    double maxMemoryBytes = 0.0;       ///< 0: what the machine has available
     /// Per cell (FitRequest::maxSeconds): an unattended sweep cannot run for days; 0: none.
     double maxSeconds = 600.0;
     /// The machine's rate on every core (machineRate); each cell's time estimate uses the
     /// share of it that its BLAS threads get.
     MachineRate rate;
-    int jobs = 0;                    ///< worker threads; 0: all cores
+    int jobs = 0; ///< worker threads; 0: all cores
     /// Ridge, rollout, SSM order and extra basis parameters (seed, sigma) shared by every
     /// cell; model, basis, degree and delays are set per cell.
     ModelConfig common;
@@ -50,14 +50,14 @@ struct SweepRequest {
 /// @brief One combination of the sweep: its fit on all training data, with the validation
 /// fit (on the first 1−F of each training part, scored on the last F) inside.
 struct SweepCell {
-    std::string basis;  ///< "" for the baseline
+    std::string basis; ///< "" for the baseline
     std::string model;
-    int degree = 0;     ///< 0 for the baseline (no basis)
+    int degree = 0; ///< 0 for the baseline (no basis)
     int delays = 1;
     double ridge = 0.0;      ///< λ of this cell (common.ridge when no ridges are swept)
     bool ridgeSwept = false; ///< the sweep has a λ grid: the label names λ
     bool baseline = false;
-    bool best = false;  ///< the selected degree of its (basis, model, delays) group
+    bool best = false; ///< the selected degree of its (basis, model, delays) group
     /// runFit with validationFraction F: train/test numbers of the fit on all training data
     /// (equal to `fit`'s), and `validation` of the hold-out fit. `model` is kept only for
     /// the best cells and the baselines (what a report's traces need).
@@ -76,8 +76,8 @@ struct SweepCell {
 struct SweepResult {
     SweepRequest request;
     std::vector<SweepCell> cells;
-    bool cancelled = false;  ///< true when the cancel flag stopped it (cells are then partial)
-    double seconds = 0.0;    ///< wall time of the whole sweep
+    bool cancelled = false; ///< true when the cancel flag stopped it (cells are then partial)
+    double seconds = 0.0;   ///< wall time of the whole sweep
 
     /// The baseline cell with `delays` delays, or null.
     [[nodiscard]] const SweepCell* baselineFor(int delays) const;
@@ -99,6 +99,43 @@ struct SweepResult {
 /// cells, and the label of the one that just finished.
 using SweepProgress = std::function<void(int done, int total, const std::string& label)>;
 
+/// @brief A cell of a sweep before it runs, with the guard's word on it (assessFit at the
+/// rate the cell will get, as runSweep asks it).
+struct PlannedCell {
+    SweepCell cell;      ///< basis, model, degree, delays and λ; no outcome yet
+    double work = 0.0;   ///< the guard's estimated flops (what largestFirst orders by); 0
+                         ///< when the estimate throws
+    std::string refusal; ///< why the guard or a plugin would refuse the cell; "" if it runs
+};
+
+/// @brief Where a running sweep stands, by the guard's per-cell work estimates: which cells
+/// run now and how much of the estimated work is done, so that one large cell does not sit
+/// at a cell count's share and then jump.
+struct SweepStatus {
+    int done = 0;  ///< cells finished
+    int total = 0; ///< cells of the sweep
+    /// Labels of the cells started and not yet finished, in the order they started.
+    std::vector<std::string> running;
+    std::string finished;   ///< the cell that just finished; "" when one just started
+    double doneWork = 0.0;  ///< estimated flops of the finished cells
+    double totalWork = 0.0; ///< estimated flops of every cell
+
+    /// doneWork / totalWork in [0, 1]; done / total when no cell has an estimate.
+    [[nodiscard]] double fraction() const;
+};
+
+/// Called when a cell starts and when it finishes, from a worker thread but never
+/// concurrently.
+using SweepMonitor = std::function<void(const SweepStatus&)>;
+
+/// The cells runSweep would run for `request`, in the documented order, each with the
+/// guard's estimate and verdict; nothing is fitted. Throws InputError for a bad request
+/// (as runSweep does).
+[[nodiscard]] std::vector<PlannedCell> planSweep(const Session& session,
+                                                 const SweepRequest& request,
+                                                 const PluginLookup& plugins,
+                                                 const MemoryBudget* budget = nullptr);
+
 /// Throws InputError for a bad request (unknown plugin id, empty lists, degree or delay
 /// range out of order, F outside (0, 1)). Never throws for a bad fit: refused, failed and
 /// diverged cells come back with their status and the sweep goes on. `budget` is shared by
@@ -107,15 +144,21 @@ using SweepProgress = std::function<void(int done, int total, const std::string&
                                    const PluginLookup& plugins, const SweepProgress& progress = {},
                                    CancelFlag cancel = nullptr, MemoryBudget* budget = nullptr);
 
+/// runSweep, telling `monitor` every start and finish of a cell (SweepStatus) instead of
+/// the finished cells alone.
+[[nodiscard]] SweepResult runSweepWithStatus(const Session& session, const SweepRequest& request,
+                                             const PluginLookup& plugins,
+                                             const SweepMonitor& monitor,
+                                             CancelFlag cancel = nullptr,
+                                             MemoryBudget* budget = nullptr);
+
 /// The order in which runSweep starts `cells` (positions into it): the largest estimated work
 /// (assessFit's flops at `cellRate`) first, cells of equal cost in their documented order.
 /// A cell whose estimate throws counts as zero work.
-[[nodiscard]] std::vector<std::size_t> largestFirst(const Session& session,
-                                                    const SweepRequest& request,
-                                                    const PluginLookup& plugins,
-                                                    const MachineRate& cellRate,
-                                                    const std::vector<SweepCell>& cells,
-                                                    const MemoryBudget* budget = nullptr);
+[[nodiscard]] std::vector<std::size_t>
+largestFirst(const Session& session, const SweepRequest& request, const PluginLookup& plugins,
+             const MachineRate& cellRate, const std::vector<SweepCell>& cells,
+             const MemoryBudget* budget = nullptr);
 
 /// The JSON of a request (for provenance and results.json).
 [[nodiscard]] nlohmann::json toJson(const SweepRequest& request);

@@ -40,6 +40,8 @@ int main(int argc, char** argv) {
         {QStringLiteral("degrees"), QStringLiteral("Degree range of the sweep, e.g. 1-3."), QStringLiteral("P1-P2")},
         {QStringLiteral("export-all"), QStringLiteral("After the sweep, write the report folder DIR."), QStringLiteral("DIR")},
         {QStringLiteral("screenshots"), QStringLiteral("Save a PNG of each panel into DIR."), QStringLiteral("DIR")},
+        {QStringLiteral("window-size"),
+         QStringLiteral("Size the window WxH pixels (default with --screenshots: 1366x768)."), QStringLiteral("WxH")},
         {QStringLiteral("quit"), QStringLiteral("Quit when the scripted steps are done.")},
     });
     parser.process(app);
@@ -47,6 +49,21 @@ int main(int argc, char** argv) {
     kw::PluginRegistry registry(parser.values(QStringLiteral("plugin-dir")));
     registry.load();
     kw::MainWindow window(registry);
+    // The user guide's screenshots are of a 1366x768 laptop screen unless told otherwise.
+    QString size = parser.value(QStringLiteral("window-size"));
+    if (size.isEmpty() && parser.isSet(QStringLiteral("screenshots")))
+        size = QStringLiteral("1366x768");
+    if (!size.isEmpty()) {
+        const QStringList wh = size.split(QLatin1Char('x'));
+        bool okW = false, okH = false;
+        const int w = wh.value(0).toInt(&okW), h = wh.value(wh.size() - 1).toInt(&okH);
+        if (wh.size() != 2 || !okW || !okH || w < 200 || h < 200 || w > 10000 || h > 10000) {
+            std::fprintf(stderr, "koopman-workbench: --window-size: expected WxH such as 1366x768, got %s\n",
+                         qPrintable(size));
+            return 2;
+        }
+        window.resize(w, h);
+    }
     window.show();
 
     const QStringList positional = parser.positionalArguments();

@@ -1,8 +1,12 @@
 #include "gui/MainWindow.h"
 
+#include "gui/DialogFolders.h"
 #include "gui/ResultsExport.h"
+#include "gui/Screenshots.h"
+#include "gui/SweepFeedback.h"
 #include "gui/Workspace.h"
 #include "gui/panels/AnalysisPanel.h"
+#include "gui/panels/ElidedLabel.h"
 #include "gui/panels/LogPanel.h"
 #include "gui/panels/ModelSetupPanel.h"
 #include "gui/panels/PlotsPanel.h"
@@ -38,6 +42,7 @@
 #include <qcustomplot.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace kw {
 
@@ -46,7 +51,7 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
       setup_(new ModelSetupPanel(registry, this)), results_(new ResultsPanel(this)),
       plots_(new PlotsPanel(this)), analysis_(new AnalysisPanel(this)), log_(new LogPanel(this)), runner_(new JobRunner(registry, 0, this)),
       progress_(new QProgressBar(this)), cancel_(new QPushButton(tr("Cancel"), this)),
-      status_(new QLabel(this)) {
+      status_(new ElidedLabel(1, this)), sweepFeedback_(new SweepFeedback(this)) {
     setWindowTitle(tr("Koopman Workbench"));
     setCentralWidget(plots_);
     // The analysis of the selected model (docs/analysis.md) is one more tab of the plots.
@@ -58,7 +63,20 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
         addDockWidget(area, d);
         return d;
     };
-    dock(session_, tr("Session"), QStringLiteral("sessionDock"), Qt::LeftDockWidgetArea);
+    // The Session panel scrolls on a short screen rather than squashing its raw plot; the
+    // scroll area is as wide as the runs table's columns need.
+    auto* sessionScroll = new QScrollArea(this);
+    sessionScroll->setWidget(session_);
+    sessionScroll->setWidgetResizable(true);
+    sessionScroll->setFrameShape(QFrame::NoFrame);
+    sessionScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    const auto fitSessionWidth = [this, sessionScroll] {
+        sessionScroll->setMinimumWidth(session_->minimumSizeHint().width() +
+                                       sessionScroll->verticalScrollBar()->sizeHint().width());
+    };
+    fitSessionWidth();
+    connect(session_, &SessionPanel::minimumWidthChanged, sessionScroll, fitSessionWidth);
+    dock(sessionScroll, tr("Session"), QStringLiteral("sessionDock"), Qt::LeftDockWidgetArea);
     // In a scroll area: the setup grows a row per plugin parameter, and a growing dock
     // would resize the window past the screen.
     auto* setupScroll = new QScrollArea(this);
@@ -147,13 +165,22 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
         progress_->setFormat(QStringLiteral("%p%"));
         progress_->setRange(0, 0);
         showStatus(tr("Running a %1…").arg(what));
+        if (what == tr("sweep"))
+            sweepFeedback_->start();
     });
-    connect(runner_, &JobRunner::progress, this, [this](quint64, int done, int total, const QString& label) {
-        sweepTotal_ = total;
-        progress_->setRange(0, total);
-        progress_->setValue(done);
-        if (!runner_->isStopping()) // "stopping…" stays until the finished cells are in
-            showStatus(tr("%1 of %2: %3").arg(done).arg(total).arg(label));
+    // A sweep's line names the cells running now and weighs its progress by the guard's
+    // estimated work per cell, so one large cell does not sit at a cell count's share.
+    connect(runner_, &JobRunner::sweepStatus, this,
+            [this](quint64, std::shared_ptr<const koopman::SweepStatus> status) {
+                sweepTotal_ = status->total;
+                sweepFeedback_->update(*status);
+            });
+    connect(sweepFeedback_, &SweepFeedback::changed, this, [this](const QString& text, double fraction) {
+        if (runner_->isStopping()) // "stopping…" stays until the finished cells are in
+            return;
+        progress_->setRange(0, kProgressSteps);
+        progress_->setValue(int(std::lround(kProgressSteps * fraction)));
+        showStatus(text);
     });
     connect(runner_, &JobRunner::fitProgress, this,
             [this](quint64, const QString& stage, double fraction) {
@@ -163,6 +190,7 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
             });
     connect(runner_, &JobRunner::idle, this, [this] {
         cancel_->setEnabled(false);
+        sweepFeedback_->stop();
         if (!jobCancelled_) { // a cancelled job keeps the share it did, not 100 %
             progress_->setRange(0, 1);
             progress_->setValue(1);
@@ -192,6 +220,7 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
             });
     connect(runner_, &JobRunner::sweepFinished, this,
             [this](quint64, std::shared_ptr<const koopman::SweepResult> result) {
+                sweepFeedback_->stop(); // its clock must not overwrite the line below
                 const int kept = int(result->cells.size());
                 if (result->cancelled) {
                     // What a cancelled sweep finished is kept; the bar shows how far it got.
@@ -218,7 +247,10 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
                 plots_->showSweep(*result);
                 results_->selectBestSweepCell(); // its traces are drawn off-thread
             });
-    connect(runner_, &JobRunner::failed, this, [this](quint64, const QString& message) { showError(message); });
+    connect(runner_, &JobRunner::failed, this, [this](quint64, const QString& message) {
+        sweepFeedback_->stop();
+        showError(message);
+    });
     connect(runner_, &JobRunner::cancelled, this, [this](quint64) {
         jobCancelled_ = true;
         if (runner_->isStopping()) {
@@ -228,6 +260,7 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
             progress_->setRange(0, 1);
             progress_->setValue(0);
             progress_->setFormat(tr("cancelled"));
+            sweepFeedback_->stop();
             showStatus(tr("Cancelled"));
             log_->info(tr("job cancelled"));
         }
@@ -278,7 +311,10 @@ void MainWindow::createMenus() {
     connect(setup_, &ModelSetupPanel::refusalChanged, fit,
             [fit](bool refused) { fit->setEnabled(!refused); });
     fit->setEnabled(!setup_->wouldBeRefused());
-    run->addAction(tr("Sweep"), QKeySequence(Qt::Key_F6), this, &MainWindow::runSweep);
+    QAction* sweep = run->addAction(tr("Sweep"), QKeySequence(Qt::Key_F6), this, &MainWindow::runSweep);
+    connect(setup_, &ModelSetupPanel::sweepRefusalChanged, sweep,
+            [sweep](bool refused) { sweep->setEnabled(!refused); });
+    sweep->setEnabled(!setup_->sweepWouldBeRefused());
     run->addAction(tr("Cancel"), QKeySequence(tr("Ctrl+.")), this, &MainWindow::cancelJob);
     QMenu* exp = menuBar()->addMenu(tr("&Export"));
     exp->addAction(tr("Current plot (PNG, PDF, SVG)…"), QKeySequence(tr("Ctrl+E")), this, &MainWindow::exportCurrentPlot);
@@ -449,8 +485,10 @@ void MainWindow::closeEvent(QCloseEvent* event) {
         const QString path = workspacePathPrompt_
                                  ? workspacePathPrompt_()
                                  : QFileDialog::getSaveFileName(this, tr("Save workspace"),
-                                                                QStringLiteral("study.kwworkspace"),
+                                                                dialogFolders::startPath(dialogFolders::Kind::Workspace,
+                                                                                         QStringLiteral("study.kwworkspace")),
                                                                 tr("Workspace (*.kwworkspace)"));
+        dialogFolders::remember(dialogFolders::Kind::Workspace, path);
         if (path.isEmpty()) {
             event->ignore();
             return;
@@ -508,49 +546,7 @@ QString MainWindow::exportEverything(const QString& folder) {
     }
 }
 
-namespace {
-
-// Screenshots go into docs/images: a 256-colour palette keeps a full window well under
-// 150 KB while the flat UI colours and the plot lines survive unchanged.
-bool saveScreenshot(QWidget* widget, const QString& file) {
-    const QImage image = widget->grab().toImage().convertToFormat(QImage::Format_Indexed8, Qt::ThresholdDither);
-    return image.save(file, "PNG", 0);
-}
-
-} // namespace
-
-QString MainWindow::saveScreenshots(const QString& folder) {
-    if (!QDir().mkpath(folder))
-        return tr("%1: cannot create the folder").arg(folder);
-    resize(1400, 900);
-    const QList<std::pair<QString, QWidget*>> shots{
-        {QStringLiteral("window"), this},       {QStringLiteral("session"), session_},
-        {QStringLiteral("model-setup"), setup_}, {QStringLiteral("results"), results_},
-        {QStringLiteral("log"), log_}};
-    for (const auto& [name, widget] : shots) {
-        // A dock tabbed behind another (the Log behind the Results) must be in front to be
-        // drawn; a panel in a scroll area sits a few parents below its dock.
-        for (QWidget* p = widget->parentWidget(); p; p = p->parentWidget())
-            if (auto* dock = qobject_cast<QDockWidget*>(p)) {
-                dock->raise();
-                break;
-            }
-        QApplication::processEvents();
-        const QString file = QDir(folder).filePath(QStringLiteral("%1.png").arg(name));
-        if (!saveScreenshot(widget, file))
-            return tr("%1: cannot write the screenshot").arg(file);
-    }
-    for (int i = 0; i < plots_->tabs()->count(); ++i) {
-        plots_->tabs()->setCurrentIndex(i);
-        const QString file = QDir(folder).filePath(QStringLiteral("plots-%1.png").arg(i + 1));
-        if (!saveScreenshot(plots_, file))
-            return tr("%1: cannot write the screenshot").arg(file);
-    }
-    plots_->tabs()->setCurrentIndex(0);
-    if (auto* dock = findChild<QDockWidget*>(QStringLiteral("resultsDock")))
-        dock->raise();
-    return {};
-}
+QString MainWindow::saveScreenshots(const QString& folder) { return saveWindowScreenshots(*this, folder); }
 
 void MainWindow::exportCurrentPlot() {
     const QList<QCustomPlot*> plots = plots_->plots();
@@ -560,20 +556,23 @@ void MainWindow::exportCurrentPlot() {
     const QString print = tr("PNG at 300 dpi, for print (*.png)");
     QString filter = print;
     const QString path = QFileDialog::getSaveFileName(
-        this, tr("Export plot"), QStringLiteral("plot.png"),
+        this, tr("Export plot"), dialogFolders::startPath(dialogFolders::Kind::Export, QStringLiteral("plot.png")),
         print + tr(";;PNG at screen resolution (*.png);;PDF (*.pdf);;SVG (*.svg)"), &filter);
     if (path.isEmpty())
         return;
+    dialogFolders::remember(dialogFolders::Kind::Export, path);
     const QString error =
         exportPlot(plot, path, plot->width(), plot->height(), filter == print ? 300 : kScreenDpi);
     error.isEmpty() ? log_->info(tr("plot written to %1").arg(path)) : showError(error);
 }
 
 void MainWindow::exportResults() {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export results"), QStringLiteral("results.csv"),
-                                                      tr("CSV (*.csv);;Markdown (*.md);;LaTeX (*.tex);;JSON (*.json)"));
+    const QString path = QFileDialog::getSaveFileName(
+        this, tr("Export results"), dialogFolders::startPath(dialogFolders::Kind::Export, QStringLiteral("results.csv")),
+        tr("CSV (*.csv);;Markdown (*.md);;LaTeX (*.tex);;JSON (*.json)"));
     if (path.isEmpty())
         return;
+    dialogFolders::remember(dialogFolders::Kind::Export, path);
     const QString error = exportResultsTable(*results_->shownModel(), path); // in the order shown
     error.isEmpty() ? log_->info(tr("results written to %1").arg(path)) : showError(error);
 }
@@ -584,10 +583,12 @@ void MainWindow::exportModel() {
         showStatus(tr("Select a fitted model in the Results table first."), true);
         return;
     }
-    const QString path = QFileDialog::getSaveFileName(this, tr("Save model"), QStringLiteral("model.json"),
-                                                      tr("Model (*.json)"));
+    const QString path = QFileDialog::getSaveFileName(
+        this, tr("Save model"), dialogFolders::startPath(dialogFolders::Kind::Export, QStringLiteral("model.json")),
+        tr("Model (*.json)"));
     if (path.isEmpty())
         return;
+    dialogFolders::remember(dialogFolders::Kind::Export, path);
     try {
         const nlohmann::json model = koopman::savedModelJson(*e->outcome, session_->session());
         koopman::writeFileAtomically(path.toStdString(), model.dump(2) + "\n");
@@ -598,18 +599,22 @@ void MainWindow::exportModel() {
 }
 
 void MainWindow::chooseExportEverything() {
-    const QString folder = QFileDialog::getExistingDirectory(this, tr("Export everything into"));
+    const QString folder = QFileDialog::getExistingDirectory(this, tr("Export everything into"),
+                                                             dialogFolders::startPath(dialogFolders::Kind::Export));
     if (!folder.isEmpty()) {
+        dialogFolders::remember(dialogFolders::Kind::Export, folder, true);
         const QString error = exportEverything(folder);
         showStatus(error.isEmpty() ? tr("Report written to %1").arg(folder) : error, !error.isEmpty());
     }
 }
 
 void MainWindow::saveWorkspaceAs() {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Save workspace"), QStringLiteral("study.kwworkspace"),
-                                                      tr("Workspace (*.kwworkspace)"));
+    const QString path = QFileDialog::getSaveFileName(
+        this, tr("Save workspace"), dialogFolders::startPath(dialogFolders::Kind::Workspace, QStringLiteral("study.kwworkspace")),
+        tr("Workspace (*.kwworkspace)"));
     if (path.isEmpty())
         return;
+    dialogFolders::remember(dialogFolders::Kind::Workspace, path);
     const QString error = saveWorkspace(path);
     if (!error.isEmpty())
         return showError(error);

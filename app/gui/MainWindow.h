@@ -22,6 +22,7 @@ class PlotsPanel;
 class PluginRegistry;
 class SerialPanel;
 class SessionPanel;
+class SweepFeedback;
 
 /// @brief The workbench window: composition only. It owns the panels as docks, the menus
 /// and shortcuts, and wires the panels to the job runner through signals.
@@ -41,8 +42,12 @@ public:
     [[nodiscard]] const PluginRegistry& registry() const { return registry_; }
     /// The status bar's message (errors are shown there and in the Log panel).
     [[nodiscard]] QString statusText() const;
-    /// The progress bar (a cancelled sweep shows the share of cells it finished).
+    /// The progress bar: a sweep's share of the estimated work done, in kProgressSteps (a
+    /// cancelled sweep shows the share of cells it finished).
     [[nodiscard]] QProgressBar* progressBar() const { return progress_; }
+    static constexpr int kProgressSteps = 1000;
+    /// The running sweep's progress line (the status bar shows its text).
+    [[nodiscard]] SweepFeedback* sweepFeedback() const { return sweepFeedback_; }
     /// True when the Results table holds rows not saved in a workspace since they came.
     [[nodiscard]] bool hasUnsavedResults() const { return resultsUnsaved_; }
 
@@ -108,7 +113,8 @@ private:
     JobRunner* runner_;
     QProgressBar* progress_;
     QPushButton* cancel_;
-    QLabel* status_;
+    QLabel* status_; ///< one elided line: a long message never widens the window
+    SweepFeedback* sweepFeedback_;
     QMenu* recentMenu_ = nullptr;
     SerialPanel* serial_ = nullptr;
     ResultSource jobSource_;   ///< the session the running job works on

@@ -18,6 +18,7 @@ JobRunner::JobRunner(const PluginRegistry& registry, int sweepThreads, QObject* 
       slot_(this) {
     qRegisterMetaType<std::shared_ptr<const koopman::FitOutcome>>();
     qRegisterMetaType<std::shared_ptr<const koopman::SweepResult>>();
+    qRegisterMetaType<std::shared_ptr<const koopman::SweepStatus>>();
     connect(&slot_, &JobSlot::finished, this, [this] {
         stopping_ = false;
         emit idle();
@@ -92,14 +93,17 @@ quint64 JobRunner::startSweep(std::shared_ptr<const koopman::Session> session,
     const quint64 g = slot_.start(
         [this, session = std::move(session), request = std::move(request),
          lookup](const JobContext& job) -> JobSlot::Delivery {
-            auto onProgress = [this, job](int done, int total, const std::string& label) {
-                const QString text = QString::fromStdString(label);
-                job.post([this, g = job.generation, done, total, text]() {
-                    emit progress(g, done, total, text);
+            auto onStatus = [this, job](const koopman::SweepStatus& status) {
+                auto shared = std::make_shared<const koopman::SweepStatus>(status);
+                job.post([this, g = job.generation, shared]() {
+                    emit sweepStatus(g, shared);
+                    if (!shared->finished.empty())
+                        emit progress(g, shared->done, shared->total,
+                                      QString::fromStdString(shared->finished));
                 });
             };
             koopman::SweepResult swept =
-                koopman::runSweep(*session, request, lookup, onProgress, job.cancel);
+                koopman::runSweepWithStatus(*session, request, lookup, onStatus, job.cancel);
             if (swept.cancelled) {
                 // A cell the stop interrupted ran but did not finish: only finished cells
                 // are results.

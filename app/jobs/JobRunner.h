@@ -54,6 +54,9 @@ signals:
     void started(quint64 generation, const QString& what);
     /// A sweep's cells: `done` of `total`, `label` the cell that just finished.
     void progress(quint64 generation, int done, int total, const QString& label);
+    /// A sweep's cell started or finished: the cells running now and the share of the
+    /// guard's estimated work done (before `progress` when a cell finished).
+    void sweepStatus(quint64 generation, std::shared_ptr<const koopman::SweepStatus> status);
     /// A fit's stage ("fit", "scoring", "validation fit", …) and the fraction of it done,
     /// from the engine (rows of the Gram streamed), at most ten times a second.
     void fitProgress(quint64 generation, const QString& stage, double fraction);
@@ -78,3 +81,4 @@ private:
 
 Q_DECLARE_METATYPE(std::shared_ptr<const koopman::FitOutcome>)
 Q_DECLARE_METATYPE(std::shared_ptr<const koopman::SweepResult>)
+Q_DECLARE_METATYPE(std::shared_ptr<const koopman::SweepStatus>)

@@ -15,6 +15,7 @@
 #include "TestSupport.h"
 
 #include <QCheckBox>
+#include <QLineEdit>
 #include <QElapsedTimer>
 #include <QComboBox>
 #include <QHeaderView>
@@ -60,6 +61,30 @@ QStringList runsTable(const kw::SessionPanel& session) {
         rows << cells.join(QLatin1Char('|'));
     }
     return rows;
+}
+
+// Every input widget under `root` with its value, in creation order: what the user sees.
+QStringList widgetStates(const QWidget* root) {
+    QStringList states;
+    for (const QWidget* w : root->findChildren<QWidget*>()) {
+        QString value;
+        if (const auto* d = qobject_cast<const QDoubleSpinBox*>(w))
+            value = QString::number(d->value(), 'g', 17);
+        else if (const auto* i = qobject_cast<const QSpinBox*>(w))
+            value = QString::number(i->value());
+        else if (const auto* c = qobject_cast<const QComboBox*>(w))
+            value = c->currentText();
+        else if (const auto* b = qobject_cast<const QAbstractButton*>(w); b && b->isCheckable())
+            value = b->isChecked() ? QStringLiteral("on") : QStringLiteral("off");
+        else if (const auto* e = qobject_cast<const QLineEdit*>(w); e && !qobject_cast<const QAbstractSpinBox*>(w->parentWidget()))
+            value = e->text();
+        else if (const auto* t = qobject_cast<const QTabWidget*>(w))
+            value = QString::number(t->currentIndex());
+        else
+            continue;
+        states << QStringLiteral("%1 %2 = %3").arg(QString::fromLatin1(w->metaObject()->className()), w->objectName(), value);
+    }
+    return states;
 }
 
 void setParameter(kw::ParameterForm* form, const std::string& id, const nlohmann::json& value) {
@@ -125,6 +150,9 @@ private slots:
         setParameter(setup->basisParameters(), "degree", 7);
         setParameter(setup->basisParameters(), "sigma", 0.35);
         setParameter(setup->basisParameters(), "seed", 42);
+        // The run's own parameters: an h-step horizon and a memory limit (GiB).
+        setParameter(setup->runParameters(), "horizon", 5);
+        setParameter(setup->runParameters(), "max_memory", 3.5);
         setup->setSweepBases({QStringLiteral("monomial"), QStringLiteral("hermite")});
         setup->setSweepModels({QStringLiteral("linear")});
         setup->setSweepDegrees(2, 3);
@@ -182,6 +210,9 @@ private slots:
                 QVERIFY2(setupState[params][p.id] != p.defaultValue, p.id.c_str());
         }
         QCOMPARE(setupState["remembered"]["model_params"]["order"], nlohmann::json(3));
+        QCOMPARE(setupState["run_params"].size(), setup->runParameters()->parameters().size());
+        for (const koopman::ParameterSpec& p : setup->runParameters()->parameters())
+            QVERIFY2(setupState["run_params"][p.id] != p.defaultValue, p.id.c_str());
         const nlohmann::json plotsState = window.plotsPanel()->state();
         const nlohmann::json freshPlots = fresh.plotsPanel()->state();
         for (const char* key : {"tab", "traces", "residual"})
@@ -203,9 +234,17 @@ private slots:
         // Setup: every parameter and the sweep grid, and the requests they make.
         kw::ModelSetupPanel* again = reopened.modelSetupPanel();
         QCOMPARE(again->state(), setupState);
+        // Widget by widget, as the user sees the docks.
+        QCOMPARE(widgetStates(again), widgetStates(setup));
+        QCOMPARE(widgetStates(reopened.plotsPanel()), widgetStates(window.plotsPanel()));
+        QCOMPARE(widgetStates(reopened.sessionPanel()), widgetStates(window.sessionPanel()));
         QCOMPARE(again->fitRequest().config.toJson(), setup->fitRequest().config.toJson());
         QCOMPARE(koopman::toJson(again->sweepRequest()), koopman::toJson(setup->sweepRequest()));
         QCOMPARE(again->fitRequest().config.ridge, 1.25e-7);
+        QCOMPARE(again->fitRequest().horizon, 5);
+        QCOMPARE(again->fitRequest().maxMemoryBytes, 3.5 * 1024.0 * 1024.0 * 1024.0);
+        QCOMPARE(again->sweepRequest().horizon, 5);
+        QCOMPARE(again->sweepRequest().maxMemoryBytes, 3.5 * 1024.0 * 1024.0 * 1024.0);
         QCOMPARE(again->fitRequest().config.basisParams.value("sigma", 0.0), 0.35);
         QCOMPARE(again->labelText(QStringLiteral("basisDim")),
                  setup->labelText(QStringLiteral("basisDim")));

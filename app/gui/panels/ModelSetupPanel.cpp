@@ -1,5 +1,6 @@
 #include "gui/panels/ModelSetupPanel.h"
 
+#include "gui/panels/ElidedLabel.h"
 #include "gui/panels/ParameterForm.h"
 #include "gui/panels/SweepGridBox.h"
 #include "koopman/evaluation/FitGuard.h"
@@ -48,17 +49,42 @@ QString schemaText(const koopman::ParameterSpec& p) {
     return text;
 }
 
+/// The run's own parameters (not a plugin's): described in the schema's words, so that the
+/// form, the workspace and the bounds checks are the plugins' own (docs/parameters.md).
+const std::vector<koopman::ParameterSpec>& runParameterSpecs() {
+    static const std::vector<koopman::ParameterSpec> parameters =
+        koopman::ParameterSchema::fromJson(nlohmann::json::parse(R"([
+              {"name": "horizon", "label": "h", "type": "int", "default": 0, "min": 0,
+               "max": 100000,
+               "description": "Also score h-step-ahead predictions (0: free run only)."},
+              {"name": "max_memory", "type": "double", "default": 0, "min": 0, "unit": "GiB",
+               "description": "Refuse a fit (or the sweep's fits together) needing more memory than this; 0: 70 % of what the machine has."}
+            ])"),
+                                           "run", "the setup's run parameters")
+            .parameters;
+    return parameters;
+}
+
+constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
+
 } // namespace
 
 ModelSetupPanel::ModelSetupPanel(const PluginRegistry& registry, QWidget* parent)
     : QWidget(parent), registry_(registry), model_(new QComboBox(this)),
       basis_(new QComboBox(this)), modelForm_(new ParameterForm(this)),
-      basisForm_(new ParameterForm(this)), sweep_(new SweepGridBox(registry, this)),
-      fit_(new QPushButton(tr("Fit"), this)) {
+      basisForm_(new ParameterForm(this)), runForm_(new ParameterForm(this)),
+      sweep_(new SweepGridBox(registry, this)), fit_(new QPushButton(tr("Fit"), this)) {
     model_->setObjectName(QStringLiteral("modelCombo"));
     basis_->setObjectName(QStringLiteral("basisCombo"));
     modelForm_->setObjectName(QStringLiteral("modelParameters"));
     basisForm_->setObjectName(QStringLiteral("basisParameters"));
+    runForm_->setObjectName(QStringLiteral("runParameters"));
+    runForm_->setParameters(runParameterSpecs());
+    // The combos' width does not follow the longest plugin name: the dock stays narrow.
+    for (QComboBox* combo : {model_, basis_}) {
+        combo->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+        combo->setMinimumContentsLength(14);
+    }
     for (const PluginEntry* e : registry_.entries("model"))
         model_->addItem(QString::fromStdString(e->metadata.name),
                         QString::fromStdString(e->metadata.id));
@@ -71,16 +97,24 @@ ModelSetupPanel::ModelSetupPanel(const PluginRegistry& registry, QWidget* parent
     form->addRow(modelForm_);
     form->addRow(tr("Basis"), basis_);
     form->addRow(basisForm_);
+    form->addRow(runForm_);
     auto* dims = new QFormLayout;
+    dims->setLabelAlignment(Qt::AlignLeft | Qt::AlignTop); // "Guard" beside its first line
     for (const auto& [key, title] :
          {std::pair{"basisDim", tr("Basis dimension N_h")},
           std::pair{"liftedDim", tr("Lifted dimension N")},
           std::pair{"regressorDim", tr("Regressor columns")},
           std::pair{"memory", tr("Memory estimate")}, std::pair{"guard", tr("Guard")}}) {
-        auto* label = new QLabel(QStringLiteral("—"), this);
+        // A refusal wraps into three lines at most (the rest in the tooltip): a long
+        // text never widens the dock or grows the window.
+        QLabel* label = std::string(key) == "guard" ? new ElidedLabel(3, this)
+                                                    : new QLabel(QStringLiteral("—"), this);
+        label->setText(QStringLiteral("—"));
         label->setObjectName(QString::fromLatin1(key) + QStringLiteral("Label"));
-        label->setTextInteractionFlags(Qt::TextSelectableByMouse);
-        label->setWordWrap(true); // a long refusal wraps instead of widening the dock
+        if (std::string(key) != "guard") {
+            label->setTextInteractionFlags(Qt::TextSelectableByMouse);
+            label->setWordWrap(true); // "3.7 MiB, about 2 min on this machine" wraps
+        }
         labels_[QString::fromLatin1(key)] = label;
         dims->addRow(title, label);
     }
@@ -100,6 +134,8 @@ ModelSetupPanel::ModelSetupPanel(const PluginRegistry& registry, QWidget* parent
     connect(basis_, &QComboBox::currentIndexChanged, this, [this] { rebuildBasisParameters(); });
     connect(modelForm_, &ParameterForm::changed, this, &ModelSetupPanel::updateEstimate);
     connect(basisForm_, &ParameterForm::changed, this, &ModelSetupPanel::updateEstimate);
+    connect(runForm_, &ParameterForm::changed, this, &ModelSetupPanel::updateEstimate);
+    connect(sweep_, &SweepGridBox::changed, this, &ModelSetupPanel::updateSweepVerdict);
     rebuildModelParameters();
     rebuildBasisParameters();
 }
@@ -185,12 +221,18 @@ koopman::FitRequest ModelSetupPanel::fitRequest() const {
         koopman::setParameter(c, koopman::ParameterOwner::Model, id, value);
     c.outputs = outputs_;
     c.inputs = inputs_;
+    const nlohmann::json run = runForm_->values();
+    request.horizon = run.value("horizon", 0);
+    request.maxMemoryBytes = run.value("max_memory", 0.0) * kGiB;
     request.rate = rate_;
     return request;
 }
 
 koopman::SweepRequest ModelSetupPanel::sweepRequest() const {
-    koopman::SweepRequest r = sweep_->request(fitRequest().config);
+    const koopman::FitRequest fit = fitRequest();
+    koopman::SweepRequest r = sweep_->request(fit.config);
+    r.horizon = fit.horizon;
+    r.maxMemoryBytes = fit.maxMemoryBytes;
     r.rate = rate_;
     return r;
 }
@@ -206,6 +248,7 @@ nlohmann::json ModelSetupPanel::state() const {
         {"model_params", modelForm_->values()},
         {"basis", basis_->currentData().toString().toStdString()},
         {"basis_params", basisForm_->values()},
+        {"run_params", runForm_->values()},
         {"remembered",
          {{"model_params", modelForm_->remembered()}, {"basis_params", basisForm_->remembered()}}},
         {"sweep", sweep_->state()}};
@@ -247,6 +290,22 @@ QString ModelSetupPanel::setState(const nlohmann::json& s) {
                                 QLatin1String(owner));
         }
     }
+    // The horizon and memory limit came with workspace version 2's later files: a file
+    // without them keeps the defaults.
+    if (s.contains("run_params")) {
+        if (!s["run_params"].is_object())
+            return tr("setup.run_params: expected an object of parameter values");
+        const std::vector<std::string> rejected = runForm_->setValues(s["run_params"]);
+        if (!rejected.empty()) {
+            const std::string& id = rejected.front();
+            const koopman::ParameterSpec* p = runForm_->parameter(id);
+            return p ? tr("setup.run_params.%1: %2 is not a valid value (%3)")
+                           .arg(QString::fromStdString(id),
+                                QString::fromStdString(s["run_params"][id].dump()), schemaText(*p))
+                     : tr("setup.run_params.%1: no such parameter (known: horizon, max_memory)")
+                           .arg(QString::fromStdString(id));
+        }
+    }
     if (!s.contains("sweep"))
         return tr("setup.sweep: missing");
     if (const QString e = sweep_->setState(s["sweep"]); !e.isEmpty())
@@ -258,8 +317,57 @@ void ModelSetupPanel::updateEstimate() {
     const bool wasRefused = refused_;
     showEstimate();
     fit_->setEnabled(!refused_);
+    fit_->setToolTip(refused_ ? tr("Not now: %1").arg(labels_[QStringLiteral("guard")]->text())
+                              : tr("Fit this model (F5)"));
     if (refused_ != wasRefused)
         emit refusalChanged(refused_);
+    updateSweepVerdict(); // the sweep shares the fit's parameters
+}
+
+void ModelSetupPanel::updateSweepVerdict() {
+    const bool wasRefused = sweepRefused_;
+    QString refusal;
+    QString summary;
+    if (!session_) {
+        refusal = tr("open a session first");
+    } else {
+        try {
+            // The guard of every cell, as runSweep will ask it (koopman::planSweep).
+            const std::vector<koopman::PlannedCell> cells =
+                koopman::planSweep(*session_, sweepRequest(), registry_.lookup());
+            int refused = 0;
+            double work = 0.0;
+            const std::string* firstReason = nullptr;
+            for (const koopman::PlannedCell& c : cells) {
+                if (c.refusal.empty()) {
+                    work += c.work;
+                } else {
+                    ++refused;
+                    if (!firstReason)
+                        firstReason = &c.refusal;
+                }
+            }
+            if (cells.empty() || refused == int(cells.size()))
+                refusal =
+                    tr("every cell would be refused: %1")
+                        .arg(firstReason ? QString::fromStdString(*firstReason) : tr("no cells"));
+            else
+                summary = (refused > 0 ? tr("%1 cells (%2 would be refused), %3 of work %4")
+                                             .arg(cells.size())
+                                             .arg(refused)
+                                       : tr("%1 cells, %3 of work %4").arg(cells.size()))
+                              .arg(QString::fromStdString(koopman::durationInWords(
+                                       koopman::estimatedSeconds(work, rate_.flopsPerSecond))),
+                                   rate_.source == "nominal" ? tr("at the nominal 2 GFLOP/s")
+                                                             : tr("on this machine"));
+        } catch (const std::exception& e) {
+            refusal = QString::fromStdString(e.what()); // a bad grid: checkRequest's words
+        }
+    }
+    sweepRefused_ = !refusal.isEmpty();
+    sweep_->setVerdict(refusal, summary);
+    if (sweepRefused_ != wasRefused)
+        emit sweepRefusalChanged(sweepRefused_);
 }
 
 void ModelSetupPanel::showEstimate() {
@@ -277,9 +385,9 @@ void ModelSetupPanel::showEstimate() {
         // memory and time limits, the same words.
         const koopman::PluginLookup lookup = registry_.lookup();
         const koopman::GuardVerdict v =
-            session_ ? koopman::assessFit(*session_, request, lookup)
-                     : koopman::assessFit(koopman::FitSizes{inputs_, outputs_, 0, 0}, request,
-                                          lookup);
+            session_
+                ? koopman::assessFit(*session_, request, lookup)
+                : koopman::assessFit(koopman::FitSizes{inputs_, outputs_, 0, 0}, request, lookup);
         labels_[QStringLiteral("basisDim")]->setText(dimText(v.dims.basisDim));
         labels_[QStringLiteral("liftedDim")]->setText(dimText(v.dims.liftedDim));
         labels_[QStringLiteral("regressorDim")]->setText(dimText(v.dims.regressorDim));
@@ -298,15 +406,17 @@ void ModelSetupPanel::showEstimate() {
                 .arg(rate_.flopsPerSecond / 1e9, 0, 'g', 3)
                 .arg(QString::fromStdString(rate_.source)));
         refused_ = v.refused();
-        labels_[QStringLiteral("guard")]->setText(
-            refused_ ? tr("would be refused: %1").arg(QString::fromStdString(v.reason))
-                     : tr("ok"));
-        labels_[QStringLiteral("guard")]->setToolTip(QString::fromStdString(v.reason));
+        auto* guard = static_cast<ElidedLabel*>(labels_[QStringLiteral("guard")]);
+        guard->setToolTip(QString::fromStdString(v.reason));
+        guard->setFullText(
+            refused_ ? tr("would be refused: %1").arg(QString::fromStdString(v.reason)) : tr("ok"));
         labels_[QStringLiteral("guard")]->setStyleSheet(refused_ ? QStringLiteral("color: #b00020")
                                                                  : QString());
     } catch (const std::exception& e) {
         refused_ = true;
-        labels_[QStringLiteral("guard")]->setText(QString::fromStdString(e.what()));
+        auto* guard = static_cast<ElidedLabel*>(labels_[QStringLiteral("guard")]);
+        guard->setToolTip(QString::fromStdString(e.what()));
+        guard->setFullText(QString::fromStdString(e.what()));
     }
 }
 

@@ -34,8 +34,8 @@ public:
     /// The sweep: the grid box's bases, models and ranges, with this setup's other parameters.
     [[nodiscard]] koopman::SweepRequest sweepRequest() const;
 
-    /// {"model", "basis", "model_params", "basis_params", "sweep"}: every value of the
-    /// dock, as a workspace saves it.
+    /// {"model", "basis", "model_params", "basis_params", "run_params", "remembered",
+    /// "sweep"}: every value of the dock, as a workspace saves it.
     [[nodiscard]] nlohmann::json state() const;
     /// Restores a state(); returns "" or a message naming the field ("setup.basis_params.degree:
     /// …").
@@ -60,26 +60,36 @@ public:
     [[nodiscard]] QString labelText(const QString& name) const;
     /// True when the guard would refuse the fit as set up.
     [[nodiscard]] bool wouldBeRefused() const { return refused_; }
+    /// True when the sweep cannot run as set up: no session, a bad grid, or every cell
+    /// refused by the guard (the Sweep button's tooltip says why).
+    [[nodiscard]] bool sweepWouldBeRefused() const { return sweepRefused_; }
     [[nodiscard]] ParameterForm* modelParameters() const { return modelForm_; }
     [[nodiscard]] ParameterForm* basisParameters() const { return basisForm_; }
+    /// The run's parameters: "horizon" and "max_memory" (GiB).
+    [[nodiscard]] ParameterForm* runParameters() const { return runForm_; }
+    [[nodiscard]] SweepGridBox* sweepGrid() const { return sweep_; }
 
 signals:
     void fitRequested();
     void sweepRequested();
     /// The guard's verdict on the setup changed (the Fit button follows it).
     void refusalChanged(bool wouldBeRefused);
+    /// The same for the sweep (the Sweep button and F6 follow it).
+    void sweepRefusalChanged(bool wouldBeRefused);
 
 private:
     void rebuildModelParameters();
     void rebuildBasisParameters();
     void updateEstimate();
     void showEstimate();
+    void updateSweepVerdict();
 
     const PluginRegistry& registry_;
     QComboBox* model_;
     QComboBox* basis_;
     ParameterForm* modelForm_;
     ParameterForm* basisForm_;
+    ParameterForm* runForm_;
     SweepGridBox* sweep_;
     QPushButton* fit_;
     std::map<QString, QLabel*> labels_;
@@ -88,6 +98,7 @@ private:
     std::shared_ptr<const koopman::Session> session_;
     koopman::MachineRate rate_;
     bool refused_ = false;
+    bool sweepRefused_ = true; ///< no session yet
 };
 
 } // namespace kw

@@ -1,5 +1,6 @@
 #include "gui/panels/PlotsPanel.h"
 
+#include "gui/panels/ElidedLabel.h"
 #include "gui/plots/DegreePlot.h"
 #include "gui/plots/PlotStyle.h"
 #include "report/FigureSupport.h"
@@ -23,7 +24,7 @@ PlotsPanel::PlotsPanel(QWidget* parent)
     : QWidget(parent), tabs_(new QTabWidget(this)), traces_(new QCustomPlot(this)),
       modelingBars_(new QCustomPlot(this)), predictionBars_(new QCustomPlot(this)),
       degree_(new QCustomPlot(this)), role_(new QComboBox(this)),
-      residual_(new QCheckBox(tr("Residual (measured − model)"), this)), cursor_(new QLabel(this)),
+      residual_(new QCheckBox(tr("Residual (measured − model)"), this)), cursor_(new ElidedLabel(2, this)),
       traceJob_(this) {
     traces_->setObjectName(QStringLiteral("tracePlot"));
     modelingBars_->setObjectName(QStringLiteral("modelingBars"));

@@ -77,6 +77,13 @@ ResultsPanel::ResultsPanel(QWidget* parent)
     // Wide enough for every header from the start ("Prediction NRMSE", not "Prediction
     // NRMSI"); each new row widens a column to its contents, never below its header.
     view_->resizeColumnsToContents();
+    // Compact rows, and room for eight of them whatever size the docks were left at: on a
+    // laptop screen the table shows a sweep, not one row.
+    const int row = fontMetrics().height() + 8;
+    view_->verticalHeader()->setMinimumSectionSize(row);
+    view_->verticalHeader()->setDefaultSectionSize(row);
+    view_->setMinimumHeight(view_->horizontalHeader()->sizeHint().height() + kMinimumRowsShown * row +
+                            2 * view_->frameWidth() + style()->pixelMetric(QStyle::PM_ScrollBarExtent));
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->addWidget(view_);

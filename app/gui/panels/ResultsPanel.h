@@ -46,6 +46,8 @@ class ResultsPanel : public QWidget {
 public:
     enum Column { Basis, Model, Degree, Delays, BasisDim, LiftedDim, Modeling, Prediction,
                   Improvement, Status, Best, Seconds, Session, ColumnCount };
+    /// Rows the table always has room for (its minimum height), however the docks are sized.
+    static constexpr int kMinimumRowsShown = 8;
     /// On the Status item of a fit with health warnings (docs/health.md): how many; the item
     /// then carries a warning icon and the warnings in its tooltip.
     static constexpr int HealthWarningsRole = Qt::UserRole + 1;

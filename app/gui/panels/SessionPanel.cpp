@@ -16,6 +16,7 @@
 #include <QLabel>
 #include <QPushButton>
 #include <QSettings>
+#include <QStyle>
 #include <QSignalBlocker>
 #include <QSpinBox>
 #include <QTableWidget>
@@ -56,7 +57,10 @@ SessionPanel::SessionPanel(QWidget* parent)
     runs_->setObjectName(QStringLiteral("runsTable"));
     runs_->setHorizontalHeaderLabels(
         {tr("Run"), tr("Role"), tr("Samples"), tr("Split"), tr("Gaps"), tr("Status")});
-    runs_->horizontalHeader()->setStretchLastSection(true);
+    // The Status column takes the width left (and shrinks to its header, not to a
+    // default 100 px as a stretched last section would).
+    runs_->horizontalHeader()->setSectionResizeMode(5, QHeaderView::Stretch);
+    runs_->verticalHeader()->hide(); // the Run column names each row
     runs_->setSelectionBehavior(QAbstractItemView::SelectRows);
     runs_->setSelectionMode(QAbstractItemView::SingleSelection);
     runs_->setEditTriggers(QAbstractItemView::NoEditTriggers);
@@ -64,7 +68,8 @@ SessionPanel::SessionPanel(QWidget* parent)
     role_->setObjectName(QStringLiteral("roleCombo"));
     split_->setObjectName(QStringLiteral("splitSpin"));
     split_->setRange(1, 1);
-    plot_->setMinimumHeight(180);
+    // Readable: a title and two axes need this much (the dock scrolls on a short screen).
+    plot_->setMinimumHeight(200);
 
     auto* openFolder = new QPushButton(tr("Session…"), this);
     auto* openCsv = new QPushButton(tr("CSV…"), this);
@@ -79,10 +84,11 @@ SessionPanel::SessionPanel(QWidget* parent)
     auto* layout = new QVBoxLayout(this);
     layout->addLayout(buttons);
     layout->addWidget(summary_);
-    layout->addWidget(runs_, 1);
+    layout->addWidget(runs_);
     layout->addLayout(edit);
     layout->addWidget(plot_, 1);
 
+    fitColumns();
     connect(openFolder, &QPushButton::clicked, this, &SessionPanel::chooseFolder);
     connect(openCsv, &QPushButton::clicked, this, &SessionPanel::chooseCsv);
     connect(openMat, &QPushButton::clicked, this, &SessionPanel::chooseMat);
@@ -178,9 +184,12 @@ void SessionPanel::refreshTable() {
                 item->setForeground(QColor(Qt::darkRed));
                 item->setToolTip(QString::fromStdString(r.problem));
             }
+            if (c == 0)
+                item->setToolTip(item->text()); // a long run name is cut in the column
             runs_->setItem(i, c, item);
         }
     }
+    fitColumns();
     // The editor and the raw plot always show a run of this session: setCurrentCell emits
     // nothing when the old session's current cell was (0, 0) already, so show it here, or
     // the old run's length would stay behind in the split box (issue 13).
@@ -190,6 +199,28 @@ void SessionPanel::refreshTable() {
             runs_->setCurrentCell(0, 0);
     }
     showRun(s.runs.empty() ? -1 : 0);
+}
+
+void SessionPanel::fitColumns() {
+    // Every column at least as wide as its header and its numbers, run names up to a
+    // modest width, and the table (so the dock) as wide as that: "Samples", not "Sa".
+    QHeaderView* header = runs_->horizontalHeader();
+    runs_->resizeColumnsToContents();
+    const int runWidth = std::max(header->sectionSizeHint(0), fontMetrics().averageCharWidth() * 14);
+    if (header->sectionSize(0) > runWidth)
+        header->resizeSection(0, runWidth);
+    const int last = runs_->columnCount() - 1;
+    // Room for a vertical scroll bar too: a short dock shows a few rows and scrolls.
+    int width = 2 * runs_->frameWidth() + header->sectionSizeHint(last) +
+                style()->pixelMetric(QStyle::PM_ScrollBarExtent) + 2;
+    for (int c = 0; c < last; ++c)
+        width += header->sectionSize(c);
+    runs_->setMinimumWidth(width);
+    // As tall as its rows, up to five (more scroll): the raw plot gets the rest.
+    const int rows = std::clamp(runs_->rowCount(), 2, 5);
+    runs_->setFixedHeight(header->sizeHint().height() + rows * runs_->verticalHeader()->defaultSectionSize() +
+                          2 * runs_->frameWidth() + style()->pixelMetric(QStyle::PM_ScrollBarExtent));
+    emit minimumWidthChanged();
 }
 
 void SessionPanel::showRun(int row) {
@@ -247,6 +278,7 @@ void SessionPanel::applyRoleEdit() {
     split_->setEnabled(run.role == koopman::RunRole::Split);
     runs_->item(row, 1)->setText(roleText(run));
     runs_->item(row, 3)->setText(run.role == koopman::RunRole::Split ? QString::number(run.split) : QString());
+    fitColumns();
     emit sessionChanged();
 }
 
@@ -263,6 +295,10 @@ nlohmann::json SessionPanel::state() const {
                      {"runs", std::move(runs)}};
     if (!csv_.inputs.empty() || !csv_.outputs.empty())
         s["csv_columns"] = {{"inputs", csv_.inputs}, {"outputs", csv_.outputs}};
+    // The run shown in the editor and the raw plot, by name.
+    const int shown = runs_->currentRow();
+    if (shown >= 0 && shown < int(session_->runs.size()))
+        s["shown_run"] = session_->runs[std::size_t(shown)].name;
     return s;
 }
 
@@ -319,6 +355,14 @@ QString SessionPanel::setState(const nlohmann::json& s) {
     }
     setSession(std::move(loaded), path);
     csv_ = columns;
+    if (s.contains("shown_run")) { // absent in older workspaces: the first run is shown
+        if (!s["shown_run"].is_string())
+            return tr("session.shown_run: expected a run name");
+        const std::string shown = s["shown_run"].get<std::string>();
+        for (std::size_t i = 0; i < session_->runs.size(); ++i)
+            if (session_->runs[i].name == shown)
+                runs_->setCurrentCell(int(i), 0);
+    }
     return {};
 }
 

@@ -31,7 +31,8 @@ public:
     [[nodiscard]] QString sourcePath() const { return source_; }
 
     /// The open session as a workspace saves it: {"path": absolute source or null,
-    /// "csv_columns": {"inputs", "outputs"} for a CSV, "runs": [{"name", "role", "split"}]}
+    /// "csv_columns": {"inputs", "outputs"} for a CSV, "runs": [{"name", "role", "split"}],
+    /// "shown_run": the run selected in the table}
     /// — every run's role and split as edited here.
     [[nodiscard]] nlohmann::json state() const;
     /// Opens the state's session and applies its roles and splits; returns "" or a message
@@ -51,6 +52,8 @@ public slots:
     [[nodiscard]] int shownRun() const { return shownRun_; }
 
 signals:
+    /// The runs table's columns changed width: a scroll area around the panel follows.
+    void minimumWidthChanged();
     /// The session changed: another one was opened, or a run's role or split was edited.
     void sessionChanged();
     /// Another session was opened (emitted before sessionChanged): per-session state
@@ -62,6 +65,7 @@ signals:
 private:
     [[nodiscard]] QString lastDirectory() const;
     void rememberDirectory(const QString& dir);
+    void fitColumns();
     void refreshTable();
     void showRun(int row);
     void applyRoleEdit();

@@ -1,5 +1,6 @@
 #include "gui/panels/SweepGridBox.h"
 
+#include "gui/panels/ElidedLabel.h"
 #include "gui/panels/ParameterWidgets.h"
 #include "registry/PluginRegistry.h"
 
@@ -41,7 +42,8 @@ SweepGridBox::SweepGridBox(const PluginRegistry& registry, QWidget* parent)
     : QGroupBox(tr("Sweep (Algorithm 1)"), parent), registry_(registry),
       bases_(new QLineEdit(this)), models_(new QLineEdit(this)), degreeFrom_(new QSpinBox(this)),
       degreeTo_(new QSpinBox(this)), delaysFrom_(new QSpinBox(this)), delaysTo_(new QSpinBox(this)),
-      baseline_(new QCheckBox(tr("SSM baseline"), this)), validation_(new NumberSpinBox(this)) {
+      baseline_(new QCheckBox(tr("SSM baseline"), this)), validation_(new NumberSpinBox(this)),
+      sweep_(new QPushButton(tr("Sweep"), this)), verdict_(new ElidedLabel(2, this)) {
     bases_->setObjectName(QStringLiteral("sweepBases"));
     models_->setObjectName(QStringLiteral("sweepModels"));
     degreeFrom_->setObjectName(QStringLiteral("sweepDegreeFrom"));
@@ -84,16 +86,36 @@ SweepGridBox::SweepGridBox(const PluginRegistry& registry, QWidget* parent)
     form->addRow(tr("Delays d"), rangeRow(delaysFrom_, delaysTo_, this));
     form->addRow(tr("Validation F"), validation_);
     form->addRow(QString(), baseline_);
-    auto* sweep = new QPushButton(tr("Sweep"), this);
-    sweep->setObjectName(QStringLiteral("sweepButton"));
-    sweep->setToolTip(tr("Run Algorithm 1 over every combination (F6)"));
+    sweep_->setObjectName(QStringLiteral("sweepButton"));
+    sweep_->setToolTip(tr("Run Algorithm 1 over every combination (F6)"));
+    verdict_->setObjectName(QStringLiteral("sweepGuardLabel"));
     auto* layout = new QVBoxLayout(this);
     layout->addLayout(form);
-    layout->addWidget(sweep);
-    connect(sweep, &QPushButton::clicked, this, &SweepGridBox::sweepRequested);
+    layout->addWidget(verdict_);
+    layout->addWidget(sweep_);
+    connect(sweep_, &QPushButton::clicked, this, &SweepGridBox::sweepRequested);
     connect(bases_, &QLineEdit::textChanged, this, &SweepGridBox::updateBounds);
     connect(models_, &QLineEdit::textChanged, this, &SweepGridBox::updateBounds);
     connect(baseline_, &QCheckBox::toggled, this, &SweepGridBox::updateBounds);
+    for (QLineEdit* list : {bases_, models_})
+        connect(list, &QLineEdit::textChanged, this, &SweepGridBox::changed);
+    for (QSpinBox* box : {degreeFrom_, degreeTo_, delaysFrom_, delaysTo_})
+        connect(box, &QSpinBox::valueChanged, this, &SweepGridBox::changed);
+    connect(baseline_, &QCheckBox::toggled, this, &SweepGridBox::changed);
+    connect(validation_, &QDoubleSpinBox::valueChanged, this, &SweepGridBox::changed);
+}
+
+void SweepGridBox::setVerdict(const QString& refusal, const QString& summary) {
+    sweep_->setEnabled(refusal.isEmpty());
+    sweep_->setToolTip(refusal.isEmpty() ? tr("Run Algorithm 1 over every combination (F6)")
+                                         : tr("Not now: %1").arg(refusal));
+    verdict_->setToolTip(refusal.isEmpty() ? summary : refusal);
+    verdict_->setFullText(refusal.isEmpty() ? summary : tr("would be refused: %1").arg(refusal));
+    verdict_->setStyleSheet(refusal.isEmpty() ? QString() : QStringLiteral("color: #b00020"));
+}
+
+QString SweepGridBox::verdictText() const {
+    return verdict_->text();
 }
 
 QStringList SweepGridBox::ids(const QLineEdit* list) const {

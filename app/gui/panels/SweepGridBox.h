@@ -10,10 +10,12 @@
 class QCheckBox;
 class QDoubleSpinBox;
 class QLineEdit;
+class QPushButton;
 class QSpinBox;
 
 namespace kw {
 
+class ElidedLabel;
 class PluginRegistry;
 
 /// @brief The sweep box of the Model setup dock: the grid of Algorithm 1 — bases, models,
@@ -38,9 +40,16 @@ public:
     void setModels(const QStringList& ids);
     void setDegrees(int from, int to);
     void setDelays(int from, int to);
+    /// The guard's word on the sweep: `refusal` non-empty disables the Sweep button and says
+    /// why (in its tooltip and the box's guard line); else `summary` (cells, work) is shown.
+    void setVerdict(const QString& refusal, const QString& summary);
+    /// The guard line's text, for tests.
+    [[nodiscard]] QString verdictText() const;
 
 signals:
     void sweepRequested();
+    /// Any field of the grid changed.
+    void changed();
 
 private:
     [[nodiscard]] QStringList ids(const QLineEdit* list) const;
@@ -59,6 +68,8 @@ private:
     QSpinBox* delaysTo_;
     QCheckBox* baseline_;
     QDoubleSpinBox* validation_;
+    QPushButton* sweep_;
+    ElidedLabel* verdict_;
 };
 
 } // namespace kw

@@ -1,0 +1,170 @@
+// The window on a laptop screen (issue 13 item 9), offscreen at 1366x690 (a 1366x768 screen
+// less its panel and title bar), after a sweep of the demo session:
+// - the window keeps that size: nothing in it needs more (its minimum size fits);
+// - the Results table shows at least eight whole rows;
+// - no group box is clipped: each is at least as large as its contents need, and every
+//   widget in it lies inside it;
+// - the Session dock's runs table shows every column at its header's width;
+// - a long message does not resize the window;
+// - the export folder is remembered between runs (QSettings);
+// and a screenshot of the whole window is written at that size.
+#include "gui/DialogFolders.h"
+#include "gui/MainWindow.h"
+#include "gui/Screenshots.h"
+#include "gui/panels/ModelSetupPanel.h"
+#include "gui/panels/ResultsPanel.h"
+#include "gui/panels/SessionPanel.h"
+#include "registry/PluginRegistry.h"
+
+#include "TestSupport.h"
+
+#include <QDockWidget>
+#include <QGroupBox>
+#include <QHeaderView>
+#include <QImage>
+#include <QScrollBar>
+#include <QSignalSpy>
+#include <QStatusBar>
+#include <QTableView>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QtTest>
+
+namespace {
+
+constexpr QSize kLaptop(1366, 690);
+
+// What a widget's ancestors leave of it on screen, in its own coordinates.
+QRect visibleRect(const QWidget* w) {
+    return w->visibleRegion().boundingRect();
+}
+
+} // namespace
+
+class LaptopLayoutTest : public QObject {
+    Q_OBJECT
+
+    std::unique_ptr<kw::PluginRegistry> registry_;
+    std::unique_ptr<kw::MainWindow> window_;
+
+private slots:
+    void initTestCase() {
+        QStandardPaths::setTestModeEnabled(true);
+        QSettings().clear(); // the first start, not a layout saved by another test
+        registry_ =
+            std::make_unique<kw::PluginRegistry>(QStringList{QStringLiteral(KW_PLUGIN_DIR)});
+        registry_->load();
+        window_ = std::make_unique<kw::MainWindow>(*registry_);
+        window_->resize(kLaptop);
+        window_->show();
+        QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+        QVERIFY(window_->openPath(QStringLiteral(KW_DEMO_SESSION)));
+        QApplication::processEvents();
+        kw::ModelSetupPanel* setup = window_->modelSetupPanel();
+        setup->setSweepBases({QStringLiteral("monomial"), QStringLiteral("fourier")});
+        setup->setSweepModels({QStringLiteral("linear"), QStringLiteral("bilinear")});
+        setup->setSweepDegrees(1, 2);
+        QSignalSpy finished(window_.get(), &kw::MainWindow::jobFinished);
+        window_->runSweep();
+        QVERIFY(finished.wait(300000));
+        QCOMPARE(window_->resultsPanel()->rowCount(), 9); // 2 × 2 × 2 cells and the SSM
+        QApplication::processEvents();
+    }
+
+    void theWindowKeepsTheLaptopSize() {
+        QCOMPARE(window_->size(), kLaptop);
+        QVERIFY2(window_->minimumSizeHint().width() <= kLaptop.width() &&
+                     window_->minimumSizeHint().height() <= kLaptop.height(),
+                 qPrintable(QStringLiteral("minimum %1x%2")
+                                .arg(window_->minimumSizeHint().width())
+                                .arg(window_->minimumSizeHint().height())));
+    }
+
+    void theResultsTableShowsEightRows() {
+        const QTableView* view = window_->resultsPanel()->view();
+        const QRect viewport = view->viewport()->rect();
+        int whole = 0;
+        for (int r = 0; r < view->model()->rowCount(); ++r)
+            if (viewport.contains(view->visualRect(view->model()->index(r, 0))))
+                ++whole;
+        QVERIFY2(
+            whole >= 8,
+            qPrintable(QStringLiteral("%1 whole rows in %2 px").arg(whole).arg(viewport.height())));
+        // And no column is cut: the table needs no horizontal scrolling at this width.
+        QCOMPARE(view->horizontalScrollBar()->maximum(), 0);
+    }
+
+    void noGroupBoxIsClipped() {
+        const QList<QGroupBox*> boxes = window_->findChildren<QGroupBox*>();
+        int checked = 0;
+        for (const QGroupBox* box : boxes) {
+            if (!box->isVisibleTo(window_.get()))
+                continue;
+            const QString name = box->title();
+            QVERIFY2(box->height() >= box->minimumSizeHint().height() &&
+                         box->width() >= box->minimumSizeHint().width(),
+                     qPrintable(QStringLiteral("%1: %2x%3 < %4x%5")
+                                    .arg(name)
+                                    .arg(box->width())
+                                    .arg(box->height())
+                                    .arg(box->minimumSizeHint().width())
+                                    .arg(box->minimumSizeHint().height())));
+            for (const QWidget* child : box->findChildren<QWidget*>(Qt::FindDirectChildrenOnly))
+                if (child->isVisibleTo(box))
+                    QVERIFY2(
+                        box->rect().contains(child->geometry()),
+                        qPrintable(
+                            QStringLiteral("%1: %2 sticks out").arg(name, child->objectName())));
+            ++checked;
+        }
+        QVERIFY(checked >= 1); // the sweep box at least
+    }
+
+    void theSessionDockShowsEveryColumn() {
+        const auto* table =
+            window_->sessionPanel()->findChild<QTableWidget*>(QStringLiteral("runsTable"));
+        QVERIFY(table);
+        const QHeaderView* header = table->horizontalHeader();
+        for (int c = 0; c < table->columnCount(); ++c)
+            QVERIFY2(header->sectionSize(c) >= header->sectionSizeHint(c),
+                     qPrintable(QStringLiteral("column %1 (%2): %3 < %4 px")
+                                    .arg(c)
+                                    .arg(table->horizontalHeaderItem(c)->text())
+                                    .arg(header->sectionSize(c))
+                                    .arg(header->sectionSizeHint(c))));
+        QCOMPARE(table->horizontalScrollBar()->maximum(), 0);
+        QVERIFY(!visibleRect(table).isEmpty());
+    }
+
+    void aLongMessageKeepsTheWindowSize() {
+        const QSize before = window_->size();
+        QVERIFY(!window_->openPath(QStringLiteral("/no/such/") + QString(800, QLatin1Char('y'))));
+        QApplication::processEvents();
+        QCOMPARE(window_->size(), before);
+    }
+
+    void theExportFolderIsRemembered() {
+        QTemporaryDir dir;
+        using kw::dialogFolders::Kind;
+        kw::dialogFolders::remember(Kind::Export, dir.filePath(QStringLiteral("figure.png")));
+        QCOMPARE(kw::dialogFolders::startPath(Kind::Export, QStringLiteral("results.csv")),
+                 QDir(dir.path()).filePath(QStringLiteral("results.csv")));
+        // Workspaces have their own folder; a cancelled dialog changes nothing.
+        QVERIFY(kw::dialogFolders::startPath(Kind::Workspace) != dir.path());
+        kw::dialogFolders::remember(Kind::Export, QString());
+        QCOMPARE(kw::dialogFolders::startPath(Kind::Export), dir.path());
+    }
+
+    void aScreenshotIsTakenAtTheLaptopSize() {
+        QTemporaryDir dir;
+        QCOMPARE(kw::saveWindowScreenshots(*window_, dir.path()), QString());
+        const QImage shot(dir.filePath(QStringLiteral("window.png")));
+        QCOMPARE(shot.size(), kLaptop);
+        QCOMPARE(window_->size(), kLaptop); // taking it did not resize the window
+    }
+
+    void cleanupTestCase() { window_.reset(); }
+};
+
+QTEST_MAIN(LaptopLayoutTest)
+#include "LaptopLayoutTest.moc"

@@ -49,8 +49,14 @@ koopman::ChannelList channelsOf(const std::vector<proto::ChannelLine>& lines) {
     return list;
 }
 
-// The session's view of the rig: pressures are its aux channels.
-koopman::RecordingSource sourceOf(const proto::RigDescription& rig) {
+std::unique_ptr<ByteTransport> checked(std::unique_ptr<ByteTransport> transport) {
+    if (!transport)
+        throw std::invalid_argument("Recorder: no transport");
+    return transport;
+}
+} // namespace
+
+koopman::RecordingSource recordingSourceOf(const proto::RigDescription& rig) {
     koopman::RecordingSource source;
     source.rigName = rig.identity.name;
     source.rigLine = rig.rigLine;
@@ -63,16 +69,9 @@ koopman::RecordingSource sourceOf(const proto::RigDescription& rig) {
     return source;
 }
 
-std::unique_ptr<ByteTransport> checked(std::unique_ptr<ByteTransport> transport) {
-    if (!transport)
-        throw std::invalid_argument("Recorder: no transport");
-    return transport;
-}
-} // namespace
-
 Recorder::Recorder(RecordingPlan plan, std::unique_ptr<ByteTransport> transport, QObject* parent)
     : QObject(parent), plan_(std::move(plan)), transport_(checked(std::move(transport)).release()),
-      helloTimer_(this), stallTimer_(this), stopTimer_(this) {
+      helloTimer_(this), stallTimer_(this), stopTimer_(this), ackTimer_(this) {
     transport_->setParent(this);
     connect(transport_, &ByteTransport::opened, this, &Recorder::onOpened);
     connect(transport_, &ByteTransport::openFailed, this,
@@ -85,7 +84,15 @@ Recorder::Recorder(RecordingPlan plan, std::unique_ptr<ByteTransport> transport,
     stopTimer_.setSingleShot(true);
     stopTimer_.setInterval(1000);
     connect(&stopTimer_, &QTimer::timeout, this, [this] {
-        end(true, "planned samples recorded (the rig did not confirm STOP within 1 s)");
+        endRun(true, "planned samples recorded (the rig did not confirm STOP within 1 s)");
+    });
+    ackTimer_.setSingleShot(true);
+    ackTimer_.setInterval(1000);
+    connect(&ackTimer_, &QTimer::timeout, this, [this] {
+        if (!safeAckPending_)
+            return;
+        safeAckPending_ = false;
+        emit safeReported(false);
     });
 }
 
@@ -109,15 +116,17 @@ void Recorder::connectRig() {
 void Recorder::start() {
     if (state_ != State::Idle && state_ != State::Ready)
         return;
+    runRequested_ = true;
+    outcome_.run = plan_.run;
     if (!(plan_.duration > 0.0) || !std::isfinite(plan_.duration)) {
-        end(false, "record: --duration must be a positive number of seconds");
+        endRun(false, "record: --duration must be a positive number of seconds");
         return;
     }
     // Before the rig is woken: a name that can not be a run file ends here, with nothing made.
     try {
         koopman::checkRecordingRunName(plan_.run);
     } catch (const std::exception& e) {
-        end(false, e.what());
+        endRun(false, e.what());
         return;
     }
     if (state_ == State::Ready) {
@@ -136,6 +145,10 @@ void Recorder::onOpened() {
 }
 
 void Recorder::onHelloTimer() {
+    if (state_ == State::Settling) {
+        onSettleTimer();
+        return;
+    }
     if (state_ != State::Handshake)
         return;
     if (helloSent_ >= plan_.helloAttempts) {
@@ -178,6 +191,11 @@ void Recorder::onLine(std::string_view bytes, double receivedAt) {
 
 void Recorder::handle(const proto::Message& m) {
     using proto::MessageKind;
+    if (m.kind == MessageKind::Stopped && safeAckPending_) {
+        safeAckPending_ = false; // the rig confirmed the emergency SAFE
+        ackTimer_.stop();
+        emit safeReported(true);
+    }
     if (state_ == State::Handshake) {
         try {
             if (handshake_.accept(m)) {
@@ -186,6 +204,7 @@ void Recorder::handle(const proto::Message& m) {
                 outcome_.rigLine = rig_.rigLine;
                 state_ = State::Ready;
                 emit identified(QString::fromStdString(rig_.rigLine));
+                emit ready();
                 if (startWhenReady_)
                     start();
             }
@@ -199,6 +218,13 @@ void Recorder::handle(const proto::Message& m) {
         if (state_ == State::Recording)
             recordSample(m);
         break;
+    case MessageKind::Pong:
+        if (state_ == State::Settling) { // every line of the last run has been read
+            helloTimer_.stop();
+            state_ = State::Ready;
+            emit ready();
+        }
+        break;
     case MessageKind::Error:
         if (m.errorCode == 3)
             ++outcome_.clampWarnings;
@@ -208,13 +234,13 @@ void Recorder::handle(const proto::Message& m) {
         break;
     case MessageKind::Stopped:
         if (state_ == State::Stopping)
-            end(true, "planned samples recorded");
+            endRun(true, "planned samples recorded");
         else if (state_ == State::Recording)
-            end(false,
-                outcome_.reason.empty() ? "the rig stopped sampling (STOPPED)" : outcome_.reason);
+            endRun(false, outcome_.reason.empty() ? "the rig stopped sampling (STOPPED)"
+                                                  : outcome_.reason);
         break;
     default:
-        break; // PONG, late handshake lines, unknown extensions: nothing to do
+        break; // late handshake lines, unknown extensions: nothing to do
     }
 }
 
@@ -231,10 +257,10 @@ void Recorder::beginRun() {
         excitation_.emplace(lo, hi, plan_.transition, plan_.seed);
         const QString started =
             QDateTime::currentDateTimeUtc().toString(QStringLiteral("yyyy-MM-ddTHH:mm:ssZ"));
-        store_ = std::make_unique<koopman::RecordingStore>(plan_.session, plan_.run, plan_.role,
-                                                           sourceOf(rig_), started.toStdString());
+        store_ = std::make_unique<koopman::RecordingStore>(
+            plan_.session, plan_.run, plan_.role, recordingSourceOf(rig_), started.toStdString());
     } catch (const std::exception& e) {
-        end(false, e.what());
+        endRun(false, e.what());
         return;
     }
     outcome_.runCreated = true;
@@ -259,13 +285,14 @@ bool Recorder::plausible(const proto::Message& m) {
     // The sample stream must be one the session can hold: the rig's time strictly increasing,
     // its sample index moving as its clock does. Anything else ends the run here, before the
     // sample is written: what is on disk stays a valid run.
-    const std::string at = "sample k=" + std::to_string(m.k) + " t_ms=" + proto::formatNumber(m.tMs);
+    const std::string at =
+        "sample k=" + std::to_string(m.k) + " t_ms=" + proto::formatNumber(m.tMs);
     if (sequencer_.rows() == 0) {
         if (m.k >= outcome_.plannedSamples) {
-            end(false, at + ": the first sample's index is beyond the " +
-                           std::to_string(outcome_.plannedSamples) +
-                           " planned samples (a rig starts at k=0): the rig's sample index is "
-                           "not plausible");
+            endRun(false, at + ": the first sample's index is beyond the " +
+                              std::to_string(outcome_.plannedSamples) +
+                              " planned samples (a rig starts at k=0): the rig's sample index is "
+                              "not plausible");
             return false;
         }
         return true;
@@ -274,11 +301,10 @@ bool Recorder::plausible(const proto::Message& m) {
         return true; // a duplicate: counted, not recorded
     const double t = m.tMs / 1000.0;
     if (!(t > lastT_)) {
-        end(false, at + ": the rig's clock " +
-                       std::string(t == lastT_ ? "repeats" : "goes backwards") +
-                       " (sample k=" + std::to_string(lastK_) +
-                       " had t_ms=" + proto::formatNumber(lastTms_) +
-                       "); rig time must increase strictly");
+        endRun(false, at + ": the rig's clock " +
+                          std::string(t == lastT_ ? "repeats" : "goes backwards") + " (sample k=" +
+                          std::to_string(lastK_) + " had t_ms=" + proto::formatNumber(lastTms_) +
+                          "); rig time must increase strictly");
         return false;
     }
     const std::uint64_t step = static_cast<std::uint64_t>(m.k) - lastK_;
@@ -286,11 +312,11 @@ bool Recorder::plausible(const proto::Message& m) {
         // A gap of dropped samples: the rig's clock must have moved on by about as many periods.
         const double periods = (m.tMs - lastTms_) / (rig_.identity.samplePeriod * 1000.0);
         if (std::abs(periods - static_cast<double>(step)) > 1.0 + 0.1 * static_cast<double>(step)) {
-            end(false, at + ": the index jumps " + std::to_string(step) +
-                           " samples ahead of k=" + std::to_string(lastK_) +
-                           " while the rig's clock moved " +
-                           proto::formatNumber(std::round(periods * 10.0) / 10.0) +
-                           " sample periods: the rig's sample index is not plausible");
+            endRun(false, at + ": the index jumps " + std::to_string(step) +
+                              " samples ahead of k=" + std::to_string(lastK_) +
+                              " while the rig's clock moved " +
+                              proto::formatNumber(std::round(periods * 10.0) / 10.0) +
+                              " sample periods: the rig's sample index is not plausible");
             return false;
         }
     }
@@ -326,7 +352,7 @@ void Recorder::recordSample(const proto::Message& m) {
     } catch (const std::exception& e) {
         // The first failed write ends the run: the rig is made safe, the entry says what is on
         // disk and why.
-        end(false, e.what());
+        endRun(false, e.what());
         return;
     }
     emit sampleRecorded(sequencer_.rows() - 1, m.tMs / 1000.0, qvector(values.duties),
@@ -347,8 +373,8 @@ void Recorder::onStallTimer() {
     const double silent = transport_->now() - lastSampleAt_;
     const double ts = rig_.identity.samplePeriod;
     if (silent >= plan_.silenceLimit) {
-        end(false, "no sample from the rig for " +
-                       proto::formatNumber(std::round(silent * 10) / 10) + " s");
+        endRun(false, "no sample from the rig for " +
+                          proto::formatNumber(std::round(silent * 10) / 10) + " s");
         return;
     }
     if (silent >= 3.0 * ts && !stallReported_) {
@@ -366,7 +392,9 @@ void Recorder::onLinkFailed(const QString& reason) {
 
 void Recorder::stop() {
     if (state_ == State::Recording || state_ == State::Stopping)
-        end(true, "stopped by the user after " + std::to_string(sequencer_.rows()) + " samples");
+        endRun(true, "stopped by the user after " + std::to_string(sequencer_.rows()) + " samples");
+    else if (plan_.keepLink && (state_ == State::Ready || state_ == State::Settling))
+        return; // connected and idle: nothing to stop
     else if (state_ != State::Done)
         end(false, "stopped before the rig was ready");
 }
@@ -374,6 +402,25 @@ void Recorder::stop() {
 void Recorder::abort(const QString& reason) {
     if (state_ != State::Done)
         end(false, reason.toStdString());
+}
+
+void Recorder::emergencyStop() {
+    if (!plan_.keepLink || !transport_->isOpen()) {
+        abort(QStringLiteral("emergency stop"));
+        return;
+    }
+    if (state_ == State::Done)
+        return;
+    // Armed before the SAFE leaves: its STOPPED may come back within the same event.
+    safeAckPending_ = true;
+    ackTimer_.start();
+    if (state_ == State::Recording || state_ == State::Stopping) {
+        endRun(false, "emergency stop"); // sends SAFE first
+        return;
+    }
+    transport_->sendNow(bytesOf(proto::safeLine()));
+    if (state_ == State::Ready || state_ == State::Settling)
+        settle(); // a START right after must not meet this SAFE's STOPPED
 }
 
 koopman::RecordingCounts Recorder::counts() const {
@@ -385,10 +432,31 @@ koopman::RecordingCounts Recorder::counts() const {
     return c;
 }
 
+void Recorder::closeRun(bool complete, const std::string& reason) {
+    const bool hadRun = store_ != nullptr;
+    outcome_.complete = complete && hadRun;
+    outcome_.reason = reason;
+    outcome_.counts = counts();
+    outcome_.gaps = sequencer_.gaps();
+    if (!hadRun)
+        return;
+    const bool writeFailed = store_->failed();
+    try {
+        store_->finish(outcome_.complete, outcome_.gaps, outcome_.counts,
+                       outcome_.complete ? std::string() : outcome_.reason);
+    } catch (const std::exception& e) {
+        outcome_.complete = false;
+        outcome_.reason += std::string("; and the run could not be finished: ") + e.what();
+    }
+    if (store_->failed() && !writeFailed)
+        outcome_.complete = false; // the last sync failed: finish() said so in the entry
+    outcome_.onDisk = store_->rowsWritten();
+    store_.reset();
+}
+
 void Recorder::end(bool complete, const std::string& reason) {
     if (state_ == State::Done)
         return;
-    const bool hadRun = store_ != nullptr;
     state_ = State::Done;
     helloTimer_.stop();
     stallTimer_.stop();
@@ -396,25 +464,68 @@ void Recorder::end(bool complete, const std::string& reason) {
     // Every way out leaves the rig safe (when the link still works).
     transport_->sendNow(bytesOf(proto::safeLine()));
     transport_->close();
-    outcome_.complete = complete && hadRun;
-    outcome_.reason = reason;
-    outcome_.counts = counts();
-    outcome_.gaps = sequencer_.gaps();
-    if (hadRun) {
-        const bool writeFailed = store_->failed();
-        try {
-            store_->finish(outcome_.complete, outcome_.gaps, outcome_.counts,
-                           outcome_.complete ? std::string() : outcome_.reason);
-        } catch (const std::exception& e) {
-            outcome_.complete = false;
-            outcome_.reason += std::string("; and the run could not be finished: ") + e.what();
-        }
-        if (store_->failed() && !writeFailed)
-            outcome_.complete = false; // the last sync failed: finish() said so in the entry
-        outcome_.onDisk = store_->rowsWritten();
-        store_.reset();
+    closeRun(complete, reason);
+    if (runRequested_) {
+        runRequested_ = false;
+        emit runFinished(outcome_);
+    }
+    if (safeAckPending_) { // the link is gone: no answer can come
+        safeAckPending_ = false;
+        ackTimer_.stop();
+        emit safeReported(false);
     }
     emit finished(outcome_.complete, QString::fromStdString(outcome_.reason));
+}
+
+void Recorder::endRun(bool complete, const std::string& reason) {
+    if (!plan_.keepLink || !transport_->isOpen()) {
+        end(complete, reason);
+        return;
+    }
+    if (state_ == State::Done)
+        return;
+    stallTimer_.stop();
+    stopTimer_.stop();
+    // The rig safe before anything else, as when the link closes.
+    transport_->sendNow(bytesOf(proto::safeLine()));
+    closeRun(complete, reason);
+    if (runRequested_) {
+        runRequested_ = false;
+        emit runFinished(outcome_);
+    }
+    if (state_ != State::Done) // a receiver of runFinished may have ended everything
+        settle();
+}
+
+void Recorder::settle() {
+    // Forget the run; the rig's identity stays (it is the same rig on the same open link).
+    excitation_.reset();
+    sequencer_ = proto::SampleSequencer();
+    badSamples_ = 0;
+    lastK_ = 0;
+    lastTms_ = lastT_ = 0.0;
+    stallReported_ = false;
+    const std::string rigLine = outcome_.rigLine;
+    outcome_ = RecordingOutcome();
+    outcome_.rigLine = rigLine;
+    // SAFE (again: a no-op for an idle rig, which answers STOPPED), then PING: its PONG comes
+    // after the STOPPED and any late S line of the run, so a START sent after it starts clean.
+    state_ = State::Settling;
+    pingSent_ = 0;
+    transport_->send(bytesOf(proto::safeLine()));
+    onSettleTimer();
+    helloTimer_.start();
+}
+
+void Recorder::onSettleTimer() {
+    if (pingSent_ >= plan_.helloAttempts) {
+        end(false, "the rig on " + transport_->name().toStdString() +
+                       " stopped answering after the run (no PONG to " +
+                       std::to_string(plan_.helloAttempts) + " PINGs)");
+        return;
+    }
+    ++pingSent_;
+    transport_->send(bytesOf(proto::pingLine()));
 }
 
 } // namespace kw::serial

@@ -11,6 +11,7 @@
 #include "koopman/protocol/SampleSequencer.h"
 #include "koopman/rigs/Excitation.h"
 
+#include <QMetaType>
 #include <QObject>
 #include <QString>
 #include <QTimer>
@@ -39,6 +40,9 @@ struct RecordingPlan {
     koopman::RunRole role = koopman::RunRole::Train;
     int helloAttempts = 5;     ///< HELLO every second until READY (an Arduino resets on open)
     double silenceLimit = 5.0; ///< s without any S line before the run is given up
+    /// After a run, keep the link open and go back to Ready for the next start() (the Serial
+    /// panel's runs in a row); false: a run's end closes the link (`koopman-cli record`).
+    bool keepLink = false;
 };
 
 /// @brief How a recording ended.
@@ -54,7 +58,13 @@ struct RecordingOutcome {
     std::size_t clampWarnings = 0; ///< `E 3` answers from the rig
     std::string rigLine;
     std::filesystem::path runFile;
+    std::string run; ///< the plan's run name
 };
+
+/// The session's view of a rig: its identity, sample period and channels (pressures are the
+/// session's aux channels). What a recording from `rig` writes or checks a session against.
+[[nodiscard]] koopman::RecordingSource
+recordingSourceOf(const koopman::protocol::RigDescription& rig);
 
 /// @brief The recording's state machine. Lives on one thread (never the GUI's) together with
 /// the transport it is given (a RecorderThread owns both); drive it with queued calls of
@@ -67,8 +77,15 @@ struct RecordingOutcome {
 /// entry with its counts. The run name is checked before the link is opened; the handshake
 /// (names, ranges, protocol version, ts) and the sample stream (rig time strictly increasing,
 /// plausible k) are checked as they arrive, and the first failed write of the run ends it: each
-/// ends the run with its reason, keeping every sample already on disk (docs/protocol.md). Received bytes are parsed one line at a time, so what the run counts
-/// never depends on how the transport cut them.
+/// ends the run with its reason, keeping every sample already on disk (docs/protocol.md).
+/// Received bytes are parsed one line at a time, so what the run counts never depends on how
+/// the transport cut them.
+///
+/// With RecordingPlan::keepLink a run's end does not close the link: `SAFE` and `PING` are
+/// sent, and once the rig's `PONG` shows that every line of the run has been read (its
+/// `STOPPED`, late `S` lines) the recorder is Ready again (ready() emitted) for the next
+/// start(). The identity is kept; no new `HELLO` is needed (PROTOCOL.md: `START` samples from
+/// k = 0 whenever the rig is idle). Only a failed link, abort() or destruction close it.
 class Recorder : public QObject {
     Q_OBJECT
 public:
@@ -81,7 +98,7 @@ public:
     /// The rig's channel table; set before identified() is emitted and unchanged after, so a
     /// receiver of that (queued) signal may read it from its own thread.
     [[nodiscard]] const koopman::protocol::RigDescription& rig() const { return rig_; }
-    /// True between identified() and the start of the run.
+    /// True between identified() (or, with keepLink, ready()) and the start of a run.
     [[nodiscard]] bool isReady() const { return state_ == State::Ready; }
     /// Valid once finished() was emitted.
     [[nodiscard]] const RecordingOutcome& outcome() const { return outcome_; }
@@ -99,8 +116,12 @@ public slots:
     void start();
     /// Ends the run early as a good (complete) run.
     void stop();
-    /// Ends the run at once, incomplete (emergency stop, Ctrl-C).
+    /// Ends the run at once, incomplete (Ctrl-C, the panel's Disconnect), and closes the link.
     void abort(const QString& reason = QStringLiteral("aborted"));
+    /// Sends `SAFE` now, whatever the state: a run in progress ends, incomplete ("emergency
+    /// stop"). With keepLink the link stays open and safeReported() says whether the rig
+    /// answered `STOPPED` within 1 s; without it this is abort("emergency stop").
+    void emergencyStop();
 
 signals:
     /// The handshake completed: the rig's `RIG` line.
@@ -115,11 +136,22 @@ signals:
     /// Counts changed (once per sample).
     void progress(qulonglong received, qulonglong dropped, qulonglong duplicates,
                   qulonglong malformed, qulonglong planned);
-    /// The recording is over; see outcome().
+    /// Ready for start(): after the handshake (just after identified()) and, with keepLink,
+    /// after each run once the rig is idle again.
+    void ready();
+    /// A run start() asked for is over — recorded, ended early, or refused before it began
+    /// (`outcome.runCreated` false). With keepLink the link may still be open (ready() follows)
+    /// and the recorder already prepares the next run: use this copy, not outcome().
+    void runFinished(const kw::serial::RecordingOutcome& outcome);
+    /// After emergencyStop() with keepLink: true when the rig answered `STOPPED` within 1 s.
+    void safeReported(bool acknowledged);
+    /// The recorder is done and the link closed; see outcome(). Without keepLink this is the
+    /// end of the one run; with keepLink it is the end of the connection.
     void finished(bool complete, const QString& reason);
 
 private:
-    enum class State { Idle, Handshake, Ready, Recording, Stopping, Done };
+    /// Settling: after a run with keepLink, `SAFE` and `PING` sent, waiting for `PONG`.
+    enum class State { Idle, Handshake, Ready, Recording, Stopping, Settling, Done };
 
     void onOpened();
     void onBytes(const QByteArray& bytes, double receivedAt);
@@ -135,7 +167,15 @@ private:
     bool plausible(const koopman::protocol::Message& message);
     void sendUpdate(std::uint32_t k);
     void requestStop();
+    /// Ends the run (with keepLink: only the run, the link stays; otherwise end()).
+    void endRun(bool complete, const std::string& reason);
+    /// Ends everything: `SAFE`, the link closed, the run (if any) finished, finished().
     void end(bool complete, const std::string& reason);
+    /// Finishes the run's store and fills outcome_ (complete, reason, counts).
+    void closeRun(bool complete, const std::string& reason);
+    /// keepLink: forgets the finished run and waits, through `SAFE` + `PING`, for an idle rig.
+    void settle();
+    void onSettleTimer();
     [[nodiscard]] koopman::RecordingCounts counts() const;
 
     RecordingPlan plan_;
@@ -143,9 +183,13 @@ private:
     QTimer helloTimer_;
     QTimer stallTimer_;
     QTimer stopTimer_;
+    QTimer ackTimer_; ///< 1 s for the rig to answer an emergency SAFE
     State state_ = State::Idle;
     int helloSent_ = 0;
+    int pingSent_ = 0;
     bool startWhenReady_ = false;
+    bool runRequested_ = false; ///< start() was called and runFinished() not yet emitted
+    bool safeAckPending_ = false;
     koopman::protocol::FrameParser parser_;
     koopman::protocol::HandshakeCollector handshake_;
     koopman::protocol::RigDescription rig_;
@@ -163,3 +207,5 @@ private:
 };
 
 } // namespace kw::serial
+
+Q_DECLARE_METATYPE(kw::serial::RecordingOutcome)

@@ -70,6 +70,17 @@ void checkChannels(const ChannelList& have, const ChannelList& rig, const char* 
                          ") are not the rig's (" + describe(rig) + ")");
 }
 
+// The session in `place` must hold exactly the source's channels and sample period.
+void checkSessionMatches(const Session& session, const RecordingSource& source,
+                         const std::string& place) {
+    checkChannels(session.inputs, source.inputs, "inputs", place);
+    checkChannels(session.outputs, source.outputs, "outputs", place);
+    checkChannels(session.aux, source.aux, "aux channels (pressures)", place);
+    if (std::abs(session.samplePeriod - source.samplePeriod) > 1e-9 * source.samplePeriod)
+        throw InputError(place + ": sample_period " + detail::formatNumber(session.samplePeriod) +
+                         " s is not the rig's ts=" + detail::formatNumber(source.samplePeriod));
+}
+
 void checkWidth(std::size_t values, std::size_t channels, const char* kind) {
     if (values != channels)
         throw std::invalid_argument(std::string("RecordingStore::appendRow: ") +
@@ -183,9 +194,8 @@ void writeSessionJsonAtomically(const fs::path& folder, const Session& session,
         if (fd >= 0)
             ::close(fd);
         ::unlink(temp.c_str());
-        throw RecordingWriteError(json.generic_string() + ": " + what + " (" + errorText(error) +
-                                      ")",
-                                  rowsOnDisk);
+        throw RecordingWriteError(
+            json.generic_string() + ": " + what + " (" + errorText(error) + ")", rowsOnDisk);
     };
     const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, 0644);
     if (fd < 0)
@@ -229,6 +239,25 @@ void checkRecordingRunName(const std::string& run) {
                              " may hold only letters, digits, '-', '_' and '.'");
     if (run.find_first_not_of('.') == std::string::npos)
         throw InputError("run name '" + run + "' is not a file name");
+}
+
+std::vector<std::string> checkRecordingTarget(const fs::path& folder,
+                                              const RecordingSource& source) {
+    const fs::path json = folder / "session.json";
+    std::error_code ec;
+    const fs::file_status status = fs::symlink_status(json, ec);
+    if (!fs::exists(status))
+        return {};
+    if (fs::is_symlink(status))
+        throw InputError(json.generic_string() + " is a symbolic link: a recording updates only "
+                                                 "a regular session.json inside the session "
+                                                 "folder");
+    const Session session = readSessionJson(folder);
+    checkSessionMatches(session, source, json.generic_string());
+    std::vector<std::string> names;
+    for (const Run& r : session.runs)
+        names.push_back(r.name);
+    return names;
 }
 
 RecordingStore::RecordingStore(const fs::path& folder, const std::string& run, RunRole role,
@@ -277,15 +306,7 @@ RecordingStore::RecordingStore(const fs::path& folder, const std::string& run, R
                                      "session.json inside the session folder");
         if (fs::exists(jsonStatus)) {
             session = readSessionJson(folder);
-            checkChannels(session.inputs, source.inputs, "inputs", place);
-            checkChannels(session.outputs, source.outputs, "outputs", place);
-            checkChannels(session.aux, source.aux, "aux channels (pressures)", place);
-            if (std::abs(session.samplePeriod - source.samplePeriod) >
-                1e-9 * source.samplePeriod)
-                throw InputError(place + ": sample_period " +
-                                 detail::formatNumber(session.samplePeriod) +
-                                 " s is not the rig's ts=" +
-                                 detail::formatNumber(source.samplePeriod));
+            checkSessionMatches(session, source, place);
             for (const Run& r : session.runs) {
                 if (r.name == run)
                     throw InputError(place + ": a run named '" + run + "' exists already");
@@ -314,8 +335,8 @@ RecordingStore::RecordingStore(const fs::path& folder, const std::string& run, R
         const fs::path runsDir = folder / "runs";
         if (!fs::exists(fs::symlink_status(runsDir, ec))) {
             if (!fs::create_directory(runsDir, ec) || ec)
-                throw InputError(runsDir.generic_string() + ": can not be created: " +
-                                 ec.message());
+                throw InputError(runsDir.generic_string() +
+                                 ": can not be created: " + ec.message());
             madeDirs.push_back(runsDir);
         }
         const fs::path base = fs::weakly_canonical(fs::absolute(folder, ec), ec);
@@ -335,8 +356,8 @@ RecordingStore::RecordingStore(const fs::path& folder, const std::string& run, R
                 throw InputError(csvPath_.generic_string() +
                                  " exists already: choose another run name (a recording never "
                                  "overwrites a file)");
-            throw InputError(csvPath_.generic_string() + ": can not be created: " +
-                             errorText(error));
+            throw InputError(csvPath_.generic_string() +
+                             ": can not be created: " + errorText(error));
         }
         madeFiles.push_back(csvPath_);
 
@@ -346,8 +367,8 @@ RecordingStore::RecordingStore(const fs::path& folder, const std::string& run, R
         const int reserve = ::open(reservePath_.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
         if (reserve < 0)
-            throw InputError(reservePath_.generic_string() + ": can not be created: " +
-                             errorText(errno));
+            throw InputError(reservePath_.generic_string() +
+                             ": can not be created: " + errorText(errno));
         madeFiles.push_back(reservePath_);
         const std::uintmax_t jsonBytes =
             fs::exists(jsonStatus) ? fs::file_size(json, ec) : std::uintmax_t(0);
@@ -356,8 +377,8 @@ RecordingStore::RecordingStore(const fs::path& folder, const std::string& run, R
         ::close(reserve);
         if (fallocated != 0)
             throw InputError(folder.generic_string() + ": no room to record (reserving " +
-                             std::to_string(reserveBytes) + " bytes for session.json: " +
-                             errorText(fallocated) + ")");
+                             std::to_string(reserveBytes) +
+                             " bytes for session.json: " + errorText(fallocated) + ")");
 
         const std::string header = detail::runCsvHeaderLine(session);
         std::size_t done = 0;
@@ -370,10 +391,9 @@ RecordingStore::RecordingStore(const fs::path& folder, const std::string& run, R
         // The run is in session.json from the moment recording starts, marked incomplete.
         Run placed = entry_;
         placed.extra = nlohmann::json::object();
-        placed.extra["recording"] = {{"rig", rigLine_},     {"started", started_},
-                                     {"complete", false},   {"received", 0},
-                                     {"dropped", 0},        {"duplicates", 0},
-                                     {"malformed", 0},      {"on_disk", 0}};
+        placed.extra["recording"] = {{"rig", rigLine_}, {"started", started_}, {"complete", false},
+                                     {"received", 0},   {"dropped", 0},        {"duplicates", 0},
+                                     {"malformed", 0},  {"on_disk", 0}};
         session.runs.push_back(placed);
         try {
             writeSessionJsonAtomically(folder, session, 0);
@@ -485,8 +505,8 @@ void RecordingStore::finish(bool complete, const std::vector<std::size_t>& gaps,
             syncFailure = e.what();
         }
         if (syncFailure.empty() && ::close(csv_) != 0) {
-            syncFailure = csvPath_.generic_string() + ": closing it failed (" +
-                          errorText(errno) + ")";
+            syncFailure =
+                csvPath_.generic_string() + ": closing it failed (" + errorText(errno) + ")";
             failure_ = syncFailure;
         }
         csv_ = -1;

@@ -59,6 +59,14 @@ struct RecordingSource {
     ChannelList aux;
 };
 
+/// Checks, writing nothing, that a recording from `source` may go into `folder`: a folder
+/// without session.json (the recording would create the session) or a session whose inputs,
+/// outputs, aux channels and sample period are the source's. Returns the session's run names
+/// (none for a new session). Throws InputError with the message the recording itself would
+/// give (naming session.json and the channels). What a panel checks before it offers Start.
+std::vector<std::string> checkRecordingTarget(const std::filesystem::path& folder,
+                                              const RecordingSource& source);
+
 /// @brief One run being recorded into a session.
 ///
 /// Guarantees: the run is in session.json, `recording.complete: false`, from the moment the

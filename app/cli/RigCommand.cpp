@@ -5,6 +5,7 @@
 #include "cli/Commands.h"
 
 #include "koopman/Error.h"
+#include "serial/RigPorts.h"
 #include "serial/TerminationSignals.h"
 #include "serial/VirtualRigServer.h"
 
@@ -23,17 +24,19 @@ int runRigCommand(const QStringList& arguments) {
         "path on the first line of stdout. Runs until Ctrl-C / SIGTERM, or until "
         "--disconnect-after closes the line."));
     const auto add = [&parser](const char* name, const char* help, const char* value) {
-        parser.addOption({QString::fromLatin1(name), QString::fromLatin1(help),
-                          QString::fromLatin1(value)});
+        parser.addOption(
+            {QString::fromLatin1(name), QString::fromLatin1(help), QString::fromLatin1(value)});
     };
     add("virtual", "The virtual rig: soft2d or soft3d.", "RIG");
-    parser.addOption({QStringLiteral("pty"), QStringLiteral("Serve on a new pseudo-terminal (the only transport).")});
+    parser.addOption({QStringLiteral("pty"),
+                      QStringLiteral("Serve on a new pseudo-terminal (the only transport).")});
     add("speed", "Sample periods per real sample period (default 1: real time; 20: 20x).", "X");
     add("seed", "Seed of the rig's sensor noise (default 0).", "S");
     add("corrupt-every", "Send every N-th S line with a wrong CRC (fault injection).", "N");
     add("drop-every", "Withhold every N-th S line (fault injection).", "N");
     add("disconnect-after", "Close the line after N S lines, as a pulled cable.", "N");
-    add("watchdog", "Seconds of host silence before the watchdog stops sampling (default 1).", "SEC");
+    add("watchdog", "Seconds of host silence before the watchdog stops sampling (default 1).",
+        "SEC");
     add("log", "Write every line sent and received to FILE (tx/rx/tx-corrupt/tx-drop).", "FILE");
     parseOrThrow(parser, arguments, 0, 0);
     if (!parser.isSet(QStringLiteral("virtual")))
@@ -44,7 +47,8 @@ int runRigCommand(const QStringList& arguments) {
     kw::serial::VirtualRigOptions options;
     options.rig = parser.value(QStringLiteral("virtual")).toStdString();
     options.speed = doubleOption(parser, QStringLiteral("speed"), 1.0, 1e-3, 1e4);
-    options.seed = static_cast<std::uint64_t>(intOption(parser, QStringLiteral("seed"), 0, 0, INT_MAX));
+    options.seed =
+        static_cast<std::uint64_t>(intOption(parser, QStringLiteral("seed"), 0, 0, INT_MAX));
     options.corruptEvery = intOption(parser, QStringLiteral("corrupt-every"), 0, 0, INT_MAX);
     options.dropEvery = intOption(parser, QStringLiteral("drop-every"), 0, 0, INT_MAX);
     options.disconnectAfter = intOption(parser, QStringLiteral("disconnect-after"), 0, 0, INT_MAX);
@@ -62,9 +66,12 @@ int runRigCommand(const QStringList& arguments) {
                      [] { QCoreApplication::exit(0); });
     QObject::connect(server.get(), &kw::serial::VirtualRigServer::disconnected, server.get(),
                      [] { QCoreApplication::exit(0); });
+    const auto id = server->endpoint().identity();
+    // The GUI's Serial panel lists the announced pty (the system's port list has no ptys).
+    const kw::serial::RigAnnouncement announcement(server->devicePath(),
+                                                   QString::fromStdString(id.name));
     std::printf("%s\n", server->devicePath().toLocal8Bit().constData());
     std::fflush(stdout);
-    const auto id = server->endpoint().identity();
     std::fprintf(stderr, "koopman-cli rig: serving %s (ts %g s, speed %gx) on %s\n",
                  id.name.c_str(), id.samplePeriod, options.speed,
                  server->devicePath().toLocal8Bit().constData());

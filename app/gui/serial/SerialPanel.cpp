@@ -1,21 +1,29 @@
 #include "gui/serial/SerialPanel.h"
 
 #include "gui/plots/PlotStyle.h"
+#include "gui/serial/ElidedLabel.h"
+#include "gui/serial/RigIdentityText.h"
+#include "gui/serial/RunNames.h"
+#include "koopman/data/RecordingStore.h"
 #include "koopman/rigs/Excitation.h"
+#include "serial/RigPorts.h"
 #include "serial/SerialPortTransport.h"
+#include "serial/VirtualRigThread.h"
 
 #include <QComboBox>
+#include <QDateTime>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
-#include <QFormLayout>
+#include <QGridLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
-#include <QSerialPortInfo>
+#include <QSettings>
 #include <QShortcut>
 #include <QSpinBox>
+#include <QTabWidget>
 #include <QVBoxLayout>
 #include <qcustomplot.h>
 
@@ -26,9 +34,12 @@ namespace kw {
 
 namespace {
 
+const QString kVirtualPrefix = QStringLiteral("virtual:");
+const QString kPortKey = QStringLiteral("serial/port");
+
 QCustomPlot* makePlot(const QString& yLabel, QWidget* parent) {
     auto* plot = new QCustomPlot(parent);
-    plot->setMinimumHeight(110);
+    plot->setMinimumHeight(60);
     plot->xAxis->setLabel(QObject::tr("t (s)"));
     plot->yAxis->setLabel(yLabel);
     return plot;
@@ -41,61 +52,141 @@ void ensureGraphs(QCustomPlot* plot, int count) {
     }
 }
 
+QString unitLabel(const QString& what, const std::vector<koopman::protocol::ChannelLine>& list) {
+    if (list.empty())
+        return what;
+    return QStringLiteral("%1 (%2)").arg(what, QString::fromStdString(list.front().unit));
+}
+
 } // namespace
 
 SerialPanel::SerialPanel(QWidget* parent) : QWidget(parent) {
     buildUi();
     refreshPorts();
+    const QString last = QSettings().value(kPortKey).toString();
+    if (!last.isEmpty()) {
+        const int i = port_->findData(last);
+        if (i >= 0)
+            port_->setCurrentIndex(i);
+        else
+            port_->setEditText(last);
+    }
     replotTimer_.setInterval(100); // live plots redraw at most 10 times a second
     connect(&replotTimer_, &QTimer::timeout, this, &SerialPanel::replotLive);
+    resetInputGraphs(inputs_);
     updatePreview();
-    updateButtons();
+    checkTarget();
 }
 
 // recorderThread_ aborts a run in progress ("closed": SAFE sent, the run kept incomplete) and
-// joins its thread; the panel only stops listening first.
+// joins its thread; the panel only stops listening first. A rig started here goes after it.
 SerialPanel::~SerialPanel() {
     dropRecorder();
+    virtualRig_.reset();
 }
 
 void SerialPanel::buildUi() {
+    // Top: the buttons and three fixed-height lines that never move; below: the pages (the
+    // rig, the run's excitation, the live plots), so the whole panel fits a laptop's dock.
     auto* layout = new QVBoxLayout(this);
+    layout->setSpacing(3);
+    layout->setContentsMargins(4, 4, 4, 4);
 
-    auto* link = new QGroupBox(tr("Rig"), this);
-    auto* linkForm = new QFormLayout(link);
-    auto* portRow = new QHBoxLayout;
+    // One row that never changes: Start and Stop the same size in the same place.
+    auto* buttons = new QHBoxLayout;
+    start_ = new QPushButton(tr("Start"), this);
+    start_->setObjectName(QStringLiteral("serialStart"));
+    stop_ = new QPushButton(tr("Stop"), this);
+    stop_->setObjectName(QStringLiteral("serialStop"));
+    const int width = std::max(start_->sizeHint().width(), stop_->sizeHint().width()) + 8;
+    for (QPushButton* b : {start_, stop_})
+        b->setFixedWidth(width);
+    emergency_ = new QPushButton(tr("EMERGENCY STOP (Esc)"), this);
+    emergency_->setObjectName(QStringLiteral("emergencyStop"));
+    emergency_->setToolTip(tr("Send SAFE to the rig now: valves closed, chambers vented"));
+    emergency_->setStyleSheet(QStringLiteral(
+        "QPushButton { background: #c0392b; color: white; font-weight: bold; padding: 4px; }"));
+    emergency_->setMinimumWidth(emergency_->fontMetrics().horizontalAdvance(emergency_->text()) +
+                                16);
+    buttons->addWidget(start_);
+    buttons->addWidget(stop_);
+    buttons->addWidget(emergency_, 1);
+    layout->addLayout(buttons);
+
+    const int line = fontMetrics().lineSpacing();
+    blockerLabel_ = new QLabel(this);
+    blockerLabel_->setObjectName(QStringLiteral("serialStartBlocker"));
+    blockerLabel_->setWordWrap(true);
+    blockerLabel_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+    blockerLabel_->setFixedHeight(line * 2 + 2);
+    blockerLabel_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+    counters_ = new ElidedLabel(this);
+    counters_->setObjectName(QStringLiteral("serialCounters"));
+    status_ = new QLabel(this);
+    status_->setObjectName(QStringLiteral("serialStatus"));
+    status_->setWordWrap(true);
+    status_->setAlignment(Qt::AlignVCenter | Qt::AlignLeft);
+    status_->setFixedHeight(line * 2 + 6);
+    status_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+    layout->addWidget(blockerLabel_);
+    layout->addWidget(counters_);
+    layout->addWidget(status_);
+
+    pages_ = new QTabWidget(this);
+    pages_->setObjectName(QStringLiteral("serialPages"));
+    pages_->setDocumentMode(true);
+    layout->addWidget(pages_, 1);
+
+    auto* link = new QWidget(pages_);
+    auto* linkGrid = new QGridLayout(link);
+    linkGrid->setContentsMargins(2, 4, 2, 2);
     port_ = new QComboBox(link);
-    port_->setEditable(true); // a pty path (koopman-cli rig) is typed in
+    port_->setEditable(true); // a path not listed (a pty made by other means) is typed in
     port_->setObjectName(QStringLiteral("serialPort"));
+    port_->setInsertPolicy(QComboBox::NoInsert);
+    port_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    port_->setMinimumContentsLength(12);
+    port_->setToolTip(tr("A serial port, the pseudo-terminal of a running virtual rig "
+                         "(koopman-cli rig --pty), or a virtual rig started here"));
     refresh_ = new QPushButton(tr("Refresh"), link);
-    portRow->addWidget(port_, 1);
-    portRow->addWidget(refresh_);
-    linkForm->addRow(tr("Port"), portRow);
     baud_ = new QComboBox(link);
     for (int b : {9600, 57600, 115200, 230400, 250000, 500000, 1000000})
         baud_->addItem(QString::number(b), b);
     baud_->setCurrentText(QStringLiteral("115200"));
-    linkForm->addRow(tr("Baud"), baud_);
-    connect_ = new QPushButton(tr("Connect"), link);
+    connect_ = new QPushButton(tr("Disconnect"), link); // the wider text sizes the button
+    connect_->setMinimumWidth(connect_->sizeHint().width());
     connect_->setObjectName(QStringLiteral("serialConnect"));
-    linkForm->addRow(connect_);
+    linkGrid->addWidget(new QLabel(tr("Port"), link), 0, 0);
+    linkGrid->addWidget(port_, 0, 1, 1, 3);
+    linkGrid->addWidget(refresh_, 0, 4);
+    linkGrid->addWidget(new QLabel(tr("Baud"), link), 1, 0);
+    linkGrid->addWidget(baud_, 1, 1);
+    linkGrid->addWidget(connect_, 1, 3, 1, 2);
+    linkGrid->setColumnStretch(2, 1);
     identity_ = new QLabel(tr("not connected"), link);
+    identity_->setObjectName(QStringLiteral("rigIdentity"));
     identity_->setWordWrap(true);
     identity_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    linkForm->addRow(tr("Identity"), identity_);
-    layout->addWidget(link);
+    identity_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+    identity_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+    linkGrid->addWidget(identity_, 2, 0, 1, 5);
+    linkGrid->setRowStretch(2, 1);
+    pages_->addTab(link, tr("Rig"));
 
-    auto* excitation = new QGroupBox(tr("Excitation (METHOD.md §9)"), this);
-    auto* form = new QFormLayout(excitation);
-    auto* sessionRow = new QHBoxLayout;
+    auto* excitation = new QWidget(pages_);
+    excitation->setToolTip(tr("The rig is driven with random levels between the lowest and "
+                              "highest level, changing smoothly over the transition time T; "
+                              "the seed makes a run repeatable."));
+    auto* grid = new QGridLayout(excitation);
+    grid->setContentsMargins(2, 4, 2, 2);
+    grid->setVerticalSpacing(2);
     session_ = new QLineEdit(excitation);
+    session_->setObjectName(QStringLiteral("serialSession"));
     session_->setPlaceholderText(tr("session folder (created from the rig if new)"));
     auto* browse = new QPushButton(tr("…"), excitation);
-    sessionRow->addWidget(session_, 1);
-    sessionRow->addWidget(browse);
-    form->addRow(tr("Session"), sessionRow);
+    browse->setToolTip(tr("Choose the session folder"));
     run_ = new QLineEdit(QStringLiteral("rec-01"), excitation);
-    form->addRow(tr("Run"), run_);
+    run_->setObjectName(QStringLiteral("serialRun"));
     const auto spin = [excitation](double lo, double hi, double value, int decimals,
                                    const QString& suffix) {
         auto* s = new QDoubleSpinBox(excitation);
@@ -110,45 +201,59 @@ void SerialPanel::buildUi() {
     transition_ = spin(0.01, 1e4, 3.0, 2, tr(" s"));
     lo_ = spin(-1e6, 1e6, 51.2, 2, QString());
     hi_ = spin(-1e6, 1e6, 153.6, 2, QString());
-    form->addRow(tr("Duration"), duration_);
-    form->addRow(tr("Transition T"), transition_);
-    form->addRow(tr("Lowest level"), lo_);
-    form->addRow(tr("Highest level"), hi_);
     seed_ = new QSpinBox(excitation);
     seed_->setRange(0, INT_MAX);
-    form->addRow(tr("Seed"), seed_);
     role_ = new QComboBox(excitation);
     role_->addItem(tr("train"));
     role_->addItem(tr("test"));
-    form->addRow(tr("Role"), role_);
-    preview_ = makePlot(tr("duty"), excitation);
+    const auto label = [excitation](const QString& text) { return new QLabel(text, excitation); };
+    auto* sessionRow = new QHBoxLayout;
+    sessionRow->addWidget(session_, 1);
+    sessionRow->addWidget(browse);
+    grid->addWidget(label(tr("Session")), 0, 0);
+    grid->addLayout(sessionRow, 0, 1, 1, 3);
+    grid->addWidget(label(tr("Run")), 1, 0);
+    grid->addWidget(run_, 1, 1);
+    grid->addWidget(label(tr("Role")), 1, 2);
+    grid->addWidget(role_, 1, 3);
+    grid->addWidget(label(tr("Duration")), 2, 0);
+    grid->addWidget(duration_, 2, 1);
+    grid->addWidget(label(tr("T")), 2, 2);
+    grid->addWidget(transition_, 2, 3);
+    grid->addWidget(label(tr("Lowest")), 3, 0);
+    grid->addWidget(lo_, 3, 1);
+    grid->addWidget(label(tr("Highest")), 3, 2);
+    grid->addWidget(hi_, 3, 3);
+    grid->addWidget(label(tr("Seed")), 4, 0);
+    grid->addWidget(seed_, 4, 1);
+    transition_->setToolTip(tr("Transition time T: how long the excitation takes to move "
+                               "from one level to the next"));
+    grid->setColumnStretch(1, 1);
+    grid->setColumnStretch(3, 1);
+    preview_ = makePlot(tr("planned duty"), excitation);
     preview_->setObjectName(QStringLiteral("excitationPreview"));
-    form->addRow(preview_);
-    layout->addWidget(excitation);
+    grid->addWidget(preview_, 5, 0, 1, 4);
+    grid->setRowStretch(5, 1);
+    pages_->addTab(excitation, tr("Excitation"));
 
-    auto* buttons = new QHBoxLayout;
-    start_ = new QPushButton(tr("Start"), this);
-    stop_ = new QPushButton(tr("Stop"), this);
-    emergency_ = new QPushButton(tr("EMERGENCY STOP (Esc)"), this);
-    emergency_->setObjectName(QStringLiteral("emergencyStop"));
-    emergency_->setStyleSheet(QStringLiteral(
-        "QPushButton { background: #c0392b; color: white; font-weight: bold; padding: 6px; }"));
-    buttons->addWidget(start_);
-    buttons->addWidget(stop_);
-    buttons->addWidget(emergency_, 1);
-    layout->addLayout(buttons);
-
-    counters_ = new QLabel(this);
-    status_ = new QLabel(this);
-    status_->setWordWrap(true);
-    layout->addWidget(counters_);
-    layout->addWidget(status_);
-    inputsPlot_ = makePlot(tr("duty"), this);
-    pressuresPlot_ = makePlot(tr("pressure"), this);
-    outputsPlot_ = makePlot(tr("output"), this);
-    layout->addWidget(inputsPlot_, 1);
-    layout->addWidget(pressuresPlot_, 1);
-    layout->addWidget(outputsPlot_, 1);
+    auto* live = new QWidget(pages_);
+    auto* liveLayout = new QVBoxLayout(live);
+    liveLayout->setContentsMargins(0, 2, 0, 0);
+    liveLayout->setSpacing(0);
+    inputsPlot_ = makePlot(tr("duty"), live);
+    inputsPlot_->setObjectName(QStringLiteral("liveDuties"));
+    inputsPlot_->setToolTip(
+        tr("Dashed: the planned excitation; solid: the duties the rig applied"));
+    pressuresPlot_ = makePlot(tr("pressure"), live);
+    pressuresPlot_->setObjectName(QStringLiteral("livePressures"));
+    outputsPlot_ = makePlot(tr("output"), live);
+    outputsPlot_->setObjectName(QStringLiteral("liveOutputs"));
+    for (QCustomPlot* p : {inputsPlot_, pressuresPlot_}) // one time axis label, at the bottom
+        p->xAxis->setLabel(QString());
+    liveLayout->addWidget(inputsPlot_, 1);
+    liveLayout->addWidget(pressuresPlot_, 1);
+    liveLayout->addWidget(outputsPlot_, 1);
+    pages_->addTab(live, tr("Live"));
 
     // Esc reaches the emergency stop from anywhere in the window.
     auto* esc = new QShortcut(QKeySequence(Qt::Key_Escape), this);
@@ -164,22 +269,47 @@ void SerialPanel::buildUi() {
         if (!dir.isEmpty())
             session_->setText(dir);
     });
+    connect(session_, &QLineEdit::textChanged, this, &SerialPanel::checkTarget);
+    connect(run_, &QLineEdit::textEdited, this, &SerialPanel::checkTarget);
     for (QDoubleSpinBox* s : {duration_, transition_, lo_, hi_})
         connect(s, &QDoubleSpinBox::valueChanged, this, &SerialPanel::updatePreview);
     connect(seed_, &QSpinBox::valueChanged, this, &SerialPanel::updatePreview);
+    connect(duration_, &QDoubleSpinBox::valueChanged, this, &SerialPanel::checkTarget);
 }
 
 void SerialPanel::setSessionFolder(const QString& folder) {
     session_->setText(folder);
+    checkTarget();
 }
 
 void SerialPanel::refreshPorts() {
     const QString current = port_->currentText();
     port_->clear();
-    for (const QSerialPortInfo& info : QSerialPortInfo::availablePorts())
-        port_->addItem(info.systemLocation(), info.description());
+    for (const kw::serial::RigPort& p : kw::serial::availableRigPorts()) {
+        port_->addItem(
+            p.description.isEmpty() ? p.path : QStringLiteral("%1 — %2").arg(p.path, p.description),
+            p.path);
+        port_->setItemData(port_->count() - 1, p.description, Qt::ToolTipRole);
+    }
+    for (const char* rig : {"soft2d", "soft3d"}) {
+        port_->addItem(tr("virtual rig %1 (started here)").arg(QLatin1String(rig)),
+                       kVirtualPrefix + QLatin1String(rig));
+        port_->setItemData(port_->count() - 1,
+                           tr("Serves a simulated %1 arm on a new pseudo-terminal inside the "
+                              "workbench, in real time, and connects to it")
+                               .arg(QLatin1String(rig)),
+                           Qt::ToolTipRole);
+    }
     if (!current.isEmpty())
         port_->setCurrentText(current);
+}
+
+QString SerialPanel::portPath() const {
+    // A listed entry stands for its path (or its virtual rig); anything else is a typed path.
+    const int i = port_->findText(port_->currentText());
+    if (i >= 0)
+        return port_->itemData(i).toString();
+    return port_->currentText().trimmed();
 }
 
 kw::serial::RecordingPlan SerialPanel::currentPlan() const {
@@ -192,6 +322,7 @@ kw::serial::RecordingPlan SerialPanel::currentPlan() const {
     plan.hi = hi_->value();
     plan.seed = static_cast<std::uint64_t>(seed_->value());
     plan.role = role_->currentIndex() == 1 ? koopman::RunRole::Test : koopman::RunRole::Train;
+    plan.keepLink = true; // runs in a row on one connection
     return plan;
 }
 
@@ -205,29 +336,135 @@ koopman::Matrix SerialPanel::previewExcitation() const {
     return e.sample(samples, samplePeriod_);
 }
 
+void SerialPanel::resetInputGraphs(int channels) {
+    // Graphs 0…m-1: the planned excitation (dashed); m…2m-1: the duties the rig applied.
+    inputsPlot_->clearGraphs();
+    preview_->clearGraphs();
+    for (int c = 0; c < channels; ++c) {
+        QPen pen(seriesColor(c).lighter(140), 1.2, Qt::DashLine);
+        inputsPlot_->addGraph()->setPen(pen);
+    }
+    for (int c = 0; c < channels; ++c)
+        inputsPlot_->addGraph()->setPen(QPen(seriesColor(c), 1.5));
+}
+
 void SerialPanel::updatePreview() {
     const koopman::Matrix u = previewExcitation();
-    ensureGraphs(preview_, static_cast<int>(u.cols()));
-    for (int c = 0; c < preview_->graphCount(); ++c) {
+    const int m = inputsPlot_->graphCount() / 2;
+    ensureGraphs(preview_, m);
+    for (int c = 0; c < m; ++c) {
         QVector<double> t, v;
         for (koopman::Index k = 0; k < u.rows() && c < u.cols(); ++k) {
             t.push_back(static_cast<double>(k) * samplePeriod_);
             v.push_back(u(k, c));
         }
         preview_->graph(c)->setData(t, v, true);
+        inputsPlot_->graph(c)->setData(t, v, true);
     }
     preview_->rescaleAxes();
     preview_->replot();
+    if (!recording_) {
+        inputsPlot_->rescaleAxes();
+        inputsPlot_->replot();
+    }
 }
 
-void SerialPanel::makeRecorder() {
-    recorder_ = recorderThread_.launch(currentPlan(),
-                                       std::make_unique<kw::serial::SerialPortTransport>(
-                                           port_->currentText(), baud_->currentData().toInt()));
+void SerialPanel::checkTarget() {
+    const QString folder = session_->text().trimmed();
+    sessionRuns_.clear();
+    QString why;
+    if (folder.isEmpty()) {
+        why = tr("Choose a session folder to record into.");
+    } else if (identified_) {
+        try {
+            for (const std::string& r : koopman::checkRecordingTarget(
+                     folder.toStdString(), kw::serial::recordingSourceOf(rig_)))
+                sessionRuns_ << QString::fromStdString(r);
+        } catch (const std::exception& e) {
+            why = tr("This session does not fit the rig, so nothing is recorded: %1. Choose "
+                     "another session folder (a new folder is created from the rig).")
+                      .arg(QString::fromUtf8(e.what()));
+        }
+    }
+    if (why.isEmpty() && !recording_) {
+        // Propose the next free name: rec-01 taken → rec-02, and so on.
+        const QString proposed = nextFreeRunName(run_->text().trimmed(), sessionRuns_, folder);
+        if (proposed != run_->text())
+            run_->setText(proposed);
+        try {
+            koopman::checkRecordingRunName(run_->text().toStdString());
+        } catch (const std::exception& e) {
+            why = tr("Run name: %1").arg(QString::fromUtf8(e.what()));
+        }
+    }
+    blocker_ = why;
+    if (!identified_ && why.isEmpty())
+        blockerLabel_->setText(tr("Connect a rig to record."));
+    else if (why.isEmpty())
+        blockerLabel_->setText(tr("Start records %1: %2 samples (%3 s) into %4.")
+                                   .arg(run_->text())
+                                   .arg(previewExcitation().rows())
+                                   .arg(duration_->value())
+                                   .arg(folder));
+    else
+        blockerLabel_->setText(why);
+    blockerLabel_->setToolTip(blockerLabel_->text());
+    blockerLabel_->setStyleSheet(why.isEmpty() ? QString()
+                                               : QStringLiteral("QLabel { color: #a04000; }"));
+    updateButtons();
+}
+
+void SerialPanel::showStatus(const QString& text, bool alarm) {
+    status_->setText(text);
+    status_->setToolTip(text);
+    status_->setStyleSheet(alarm ? QStringLiteral("QLabel { background: #b00020; color: white; "
+                                                  "font-weight: bold; padding: 2px 6px; }")
+                                 : QString());
+}
+
+void SerialPanel::toggleConnection() {
+    if (recorder_) { // Disconnect: leaves the rig safe, keeps a run in progress as incomplete
+        userDisconnect_ = true;
+        QMetaObject::invokeMethod(
+            recorder_, [r = recorder_] { r->abort(QStringLiteral("disconnected by the user")); });
+        return;
+    }
+    const QString path = portPath();
+    if (path.isEmpty()) {
+        showStatus(tr("Choose a serial port first."));
+        return;
+    }
+    if (path.startsWith(kVirtualPrefix)) {
+        kw::serial::VirtualRigOptions options;
+        options.rig = path.mid(kVirtualPrefix.size()).toStdString();
+        try {
+            virtualRig_ = std::make_unique<kw::serial::VirtualRigThread>(options);
+        } catch (const std::exception& e) {
+            showStatus(tr("Could not start the virtual rig: %1").arg(QString::fromUtf8(e.what())));
+            return;
+        }
+        emit message(tr("serial: virtual rig %1 serving on %2")
+                         .arg(virtualRig_->name(), virtualRig_->devicePath()));
+        connectTo(virtualRig_->devicePath());
+        return;
+    }
+    connectTo(path);
+}
+
+void SerialPanel::connectTo(const QString& path) {
+    connectedPath_ = path;
+    userDisconnect_ = false;
+    recorder_ = recorderThread_.launch(
+        currentPlan(),
+        std::make_unique<kw::serial::SerialPortTransport>(path, baud_->currentData().toInt()));
     connect(recorder_, &kw::serial::Recorder::identified, this, &SerialPanel::onIdentified);
+    connect(recorder_, &kw::serial::Recorder::ready, this, &SerialPanel::onReady);
     connect(recorder_, &kw::serial::Recorder::sampleRecorded, this, &SerialPanel::onSample);
     connect(recorder_, &kw::serial::Recorder::progress, this, &SerialPanel::onProgress);
-    connect(recorder_, &kw::serial::Recorder::finished, this, &SerialPanel::onFinished);
+    connect(recorder_, &kw::serial::Recorder::runFinished, this, &SerialPanel::onRunFinished);
+    connect(recorder_, &kw::serial::Recorder::safeReported, this, &SerialPanel::onSafeReported);
+    connect(recorder_, &kw::serial::Recorder::finished, this,
+            [this](bool, const QString& reason) { onLinkClosed(reason); });
     connect(recorder_, &kw::serial::Recorder::stalled, this, [this](double silent) {
         emit message(tr("serial: stall, no sample for %1 s").arg(silent, 0, 'f', 2));
     });
@@ -235,6 +472,9 @@ void SerialPanel::makeRecorder() {
             [this](int code, const QString& text) {
                 emit message(tr("serial: rig says E %1 %2").arg(code).arg(text));
             });
+    showStatus(tr("Connecting to %1 …").arg(path));
+    QMetaObject::invokeMethod(recorder_, &kw::serial::Recorder::connectRig, Qt::QueuedConnection);
+    updateButtons();
 }
 
 void SerialPanel::dropRecorder() {
@@ -243,58 +483,63 @@ void SerialPanel::dropRecorder() {
     recorder_->disconnect(this);
     recorderThread_.release(QStringLiteral("closed")); // destroyed on its own thread
     recorder_ = nullptr;
-    ready_ = recording_ = false;
+    identified_ = ready_ = recording_ = false;
 }
 
-void SerialPanel::toggleConnection() {
-    if (recorder_) { // Disconnect: leaves the rig safe, keeps a run in progress as incomplete
-        QMetaObject::invokeMethod(
-            recorder_, [r = recorder_] { r->abort(QStringLiteral("disconnected by the user")); });
-        return;
+void SerialPanel::onIdentified() {
+    // Set before identified() and never changed after: safe to copy from this thread.
+    rig_ = recorder_->rig();
+    identified_ = true;
+    identity_->setText(describeRig(rig_));
+    identity_->setToolTip(
+        tr("The rig's identity line: %1").arg(QString::fromStdString(rig_.rigLine)));
+    inputs_ = static_cast<int>(rig_.inputs.size());
+    samplePeriod_ = rig_.identity.samplePeriod;
+    if (!rig_.inputs.empty()) { // the default range: the first input's MIN…MAX
+        const QSignalBlocker blockLo(lo_), blockHi(hi_);
+        lo_->setValue(rig_.inputs.front().min);
+        hi_->setValue(rig_.inputs.front().max);
     }
-    if (port_->currentText().isEmpty()) {
-        status_->setText(tr("Choose a serial port first."));
-        return;
-    }
-    makeRecorder();
-    status_->setText(tr("Connecting to %1 …").arg(port_->currentText()));
-    QMetaObject::invokeMethod(recorder_, &kw::serial::Recorder::connectRig, Qt::QueuedConnection);
-    updateButtons();
-}
-
-void SerialPanel::onIdentified(const QString& rigLine) {
-    ready_ = true;
-    identity_->setText(rigLine);
-    const koopman::protocol::RigDescription& rig = recorder_->rig();
-    inputs_ = static_cast<int>(rig.inputs.size());
-    samplePeriod_ = rig.identity.samplePeriod;
-    if (!rig.inputs.empty()) { // the default range: the first input's MIN…MAX
-        lo_->setValue(rig.inputs.front().min);
-        hi_->setValue(rig.inputs.front().max);
-    }
-    status_->setText(tr("Rig ready."));
+    inputsPlot_->yAxis->setLabel(unitLabel(tr("duty"), rig_.inputs));
+    preview_->yAxis->setLabel(unitLabel(tr("planned duty"), rig_.inputs));
+    pressuresPlot_->yAxis->setLabel(unitLabel(tr("pressure"), rig_.pressures));
+    outputsPlot_->yAxis->setLabel(unitLabel(tr("output"), rig_.outputs));
+    QSettings().setValue(kPortKey, portPath()); // remembered: next time it is preselected
+    resetInputGraphs(inputs_);
     updatePreview();
+    showStatus(tr("Connected to %1.").arg(connectedPath_));
+    emit message(tr("serial: connected to %1 on %2")
+                     .arg(QString::fromStdString(rig_.identity.name), connectedPath_));
+    emit connectionChanged(true);
+    pages_->setCurrentIndex(pages_->indexOf(preview_->parentWidget())); // next: the run's setup
+    checkTarget();
+}
+
+void SerialPanel::onReady() {
+    ready_ = true;
     updateButtons();
 }
 
 void SerialPanel::startRecording() {
-    if (!recorder_ || !ready_)
+    checkTarget();
+    if (!recorder_ || !ready_ || recording_ || !blocker_.isEmpty())
         return;
-    if (session_->text().isEmpty() || run_->text().isEmpty()) {
-        status_->setText(tr("Choose a session folder and a run name."));
-        return;
-    }
-    for (QCustomPlot* p : {inputsPlot_, pressuresPlot_, outputsPlot_})
+    for (QCustomPlot* p : {pressuresPlot_, outputsPlot_})
         p->clearGraphs();
+    for (int c = inputs_; c < inputsPlot_->graphCount(); ++c)
+        inputsPlot_->graph(c)->data()->clear();
     const kw::serial::RecordingPlan plan = currentPlan();
     QMetaObject::invokeMethod(recorder_, [r = recorder_, plan] {
         r->setPlan(plan);
         r->start();
     });
     recording_ = true;
+    ready_ = false;
     elapsed_.start();
     replotTimer_.start();
-    status_->setText(tr("Recording …"));
+    pages_->setCurrentIndex(pages_->indexOf(inputsPlot_->parentWidget())); // watch it live
+    showStatus(tr("Recording %1 …").arg(run_->text()));
+    onProgress(0, 0, 0, 0, static_cast<qulonglong>(previewExcitation().rows()));
     updateButtons();
 }
 
@@ -304,20 +549,49 @@ void SerialPanel::stopRecording() {
 }
 
 void SerialPanel::emergencyStop() {
-    if (recorder_)
-        QMetaObject::invokeMethod(recorder_,
-                                  [r = recorder_] { r->abort(QStringLiteral("emergency stop")); });
-    emit message(tr("serial: EMERGENCY STOP — SAFE sent"));
+    const QString at = QTime::currentTime().toString(QStringLiteral("HH:mm:ss"));
+    if (!recorder_) {
+        showStatus(tr("EMERGENCY STOP %1: no rig is connected, so nothing could be sent. Make "
+                      "the rig safe by hand.")
+                       .arg(at),
+                   true);
+        emit message(tr("serial: EMERGENCY STOP — no rig connected, nothing sent"));
+        return;
+    }
+    QMetaObject::invokeMethod(recorder_, &kw::serial::Recorder::emergencyStop,
+                              Qt::QueuedConnection);
+    showStatus(
+        tr("EMERGENCY STOP %1: SAFE sent to %2%3 — waiting for the rig to acknowledge …")
+            .arg(at, connectedPath_,
+                 recording_ ? tr("; run %1 ends incomplete (kept)").arg(run_->text()) : QString()),
+        true);
+    emit message(tr("serial: EMERGENCY STOP — SAFE sent to %1").arg(connectedPath_));
+}
+
+void SerialPanel::onSafeReported(bool acknowledged) {
+    const QString text = status_->text().section(QStringLiteral(" — "), 0, 0);
+    if (acknowledged) {
+        showStatus(
+            tr("%1 — the rig acknowledged (STOPPED): valves closed, chambers vented.").arg(text),
+            true);
+        emit message(tr("serial: the rig acknowledged SAFE (STOPPED)"));
+    } else {
+        showStatus(
+            tr("%1 — NO answer from the rig within 1 s: make sure it is safe by hand.").arg(text),
+            true);
+        emit message(tr("serial: the rig did not acknowledge SAFE within 1 s"));
+    }
 }
 
 void SerialPanel::onSample(qulonglong, double t, const QVector<double>& duties,
                            const QVector<double>& pressures, const QVector<double>& outputs) {
+    for (int i = 0; i < duties.size() && inputs_ + i < inputsPlot_->graphCount(); ++i)
+        inputsPlot_->graph(inputs_ + i)->addData(t, duties[i]);
     const auto add = [t](QCustomPlot* plot, const QVector<double>& values) {
         ensureGraphs(plot, static_cast<int>(values.size()));
         for (int i = 0; i < values.size(); ++i)
             plot->graph(i)->addData(t, values[i]);
     };
-    add(inputsPlot_, duties);
     add(pressuresPlot_, pressures);
     add(outputsPlot_, outputs);
 }
@@ -331,11 +605,11 @@ void SerialPanel::replotLive() {
 
 void SerialPanel::onProgress(qulonglong received, qulonglong dropped, qulonglong duplicates,
                              qulonglong malformed, qulonglong planned) {
-    planned_ = planned;
     const double remaining =
         static_cast<double>(planned - std::min(planned, received)) * samplePeriod_;
-    counters_->setText(tr("received %1 / %2 · dropped %3 · duplicates %4 · malformed %5 · "
-                          "elapsed %6 s · remaining %7 s")
+    counters_->setText(tr("%1: %2 / %3 samples · dropped %4 · duplicates %5 · malformed %6 · "
+                          "%7 s elapsed · %8 s left")
+                           .arg(run_->text())
                            .arg(received)
                            .arg(planned)
                            .arg(dropped)
@@ -345,26 +619,61 @@ void SerialPanel::onProgress(qulonglong received, qulonglong dropped, qulonglong
                            .arg(remaining, 0, 'f', 1));
 }
 
-void SerialPanel::onFinished(bool complete, const QString& reason) {
-    const kw::serial::RecordingOutcome outcome = recorder_->outcome();
+void SerialPanel::onRunFinished(const kw::serial::RecordingOutcome& outcome) {
+    recording_ = false;
     replotTimer_.stop();
     replotLive();
-    status_->setText((complete ? tr("Done: %1") : tr("Ended: %1")).arg(reason));
-    identity_->setText(tr("not connected"));
-    emit message(tr("serial: %1").arg(reason));
+    const QString run = QString::fromStdString(outcome.run);
+    const QString reason = QString::fromStdString(outcome.reason);
     if (outcome.runCreated)
-        emit runRecorded(session_->text(), run_->text(), complete);
+        counters_->setText(tr("%1: %2 of %3 samples on disk · dropped %4 · duplicates %5 · "
+                              "malformed %6")
+                               .arg(run)
+                               .arg(outcome.onDisk)
+                               .arg(outcome.plannedSamples)
+                               .arg(outcome.counts.dropped)
+                               .arg(outcome.counts.duplicates)
+                               .arg(outcome.counts.malformed));
+    // An emergency stop keeps its red line; anything else says how the run ended.
+    if (!status_->text().startsWith(tr("EMERGENCY STOP")))
+        showStatus(outcome.complete     ? tr("Run %1 recorded: %2.").arg(run, reason)
+                   : outcome.runCreated ? tr("Run %1 ended incomplete (kept): %2").arg(run, reason)
+                                        : tr("Run %1 not recorded: %2").arg(run, reason));
+    emit message(tr("serial: %1: %2").arg(run, reason));
+    if (outcome.runCreated)
+        emit runRecorded(session_->text(), run, outcome.complete);
+    checkTarget(); // the run is in the session now: the next free name
+}
+
+void SerialPanel::onLinkClosed(const QString& reason) {
+    const bool wasConnected = identified_;
+    replotTimer_.stop();
+    if (!userDisconnect_ && !status_->text().startsWith(tr("EMERGENCY STOP")))
+        showStatus(tr("Disconnected from %1: %2").arg(connectedPath_, reason));
+    else if (userDisconnect_)
+        showStatus(tr("Disconnected from %1.").arg(connectedPath_));
+    emit message(tr("serial: link to %1 closed: %2").arg(connectedPath_, reason));
+    identity_->setText(tr("not connected"));
+    identity_->setToolTip(QString());
     dropRecorder();
-    updateButtons();
+    virtualRig_.reset();
+    if (wasConnected)
+        emit connectionChanged(false);
+    checkTarget();
 }
 
 void SerialPanel::updateButtons() {
     connect_->setText(recorder_ ? tr("Disconnect") : tr("Connect"));
     port_->setEnabled(!recorder_);
     baud_->setEnabled(!recorder_);
-    start_->setEnabled(ready_ && !recording_);
+    refresh_->setEnabled(!recorder_);
+    start_->setEnabled(ready_ && !recording_ && blocker_.isEmpty());
+    start_->setToolTip(blocker_);
     stop_->setEnabled(recording_);
     emergency_->setEnabled(true); // always
+    for (QWidget* w : std::initializer_list<QWidget*>{session_, run_, duration_, transition_, lo_,
+                                                      hi_, seed_, role_})
+        w->setEnabled(!recording_);
 }
 
 } // namespace kw

@@ -1,28 +1,45 @@
 #pragma once
 /// @file SerialPanel.h
-/// @brief The live serial panel: connect to a rig, set up the excitation (with a preview),
-/// record a run into a session, watch inputs, pressures and outputs live, stop it — and an
-/// emergency stop (Esc) that sends SAFE whatever is going on.
+/// @brief The live serial panel: connect to a rig (a USB port, a virtual rig's pty, or a
+/// virtual rig started right here), set up the excitation (its preview drawn under the live
+/// duties), record runs into a session one after another on the same connection, watch
+/// inputs, pressures and outputs live, stop — and an emergency stop (Esc) that sends SAFE
+/// whatever is going on and says whether the rig acknowledged it.
 ///
-/// The panel only displays and commands. The recording (kw::serial::Recorder with the serial
-/// port transport the panel builds for it) lives on a thread of its own, owned by the panel's
+/// The panel only displays and commands. The recording (kw::serial::Recorder, keepLink: it
+/// stays connected between runs) lives on a thread of its own, owned by the panel's
 /// RecorderThread; the panel talks to it with queued calls and hears back through its signals.
+/// Start is offered only when the run can be recorded: the session's channels and sample
+/// period are the rig's and the run name is free — otherwise the reason is shown and nothing
+/// is sent to the rig.
+#include "koopman/protocol/RigDescription.h"
 #include "serial/Recorder.h"
 #include "serial/RecorderThread.h"
 
 #include <QElapsedTimer>
+#include <QStringList>
 #include <QTimer>
 #include <QWidget>
 
+#include <memory>
+
 class QComboBox;
+class QCPGraph;
 class QCustomPlot;
 class QDoubleSpinBox;
 class QLabel;
 class QLineEdit;
 class QPushButton;
 class QSpinBox;
+class QTabWidget;
+
+namespace kw::serial {
+class VirtualRigThread;
+}
 
 namespace kw {
+
+class ElidedLabel;
 
 /// @brief A QWidget the main window docks ("Serial").
 class SerialPanel : public QWidget {
@@ -37,34 +54,49 @@ public:
     [[nodiscard]] koopman::Matrix previewExcitation() const;
     /// True while a run is being recorded (quitting asks first).
     [[nodiscard]] bool isRecording() const { return recording_; }
+    /// True while a rig is connected (between its identification and the link's end).
+    [[nodiscard]] bool isConnected() const { return identified_; }
+    /// Why Start is not offered now (empty when it is, or when no rig is connected yet).
+    [[nodiscard]] QString startBlocker() const { return blocker_; }
 
 public slots:
     void refreshPorts();
-    /// Sends SAFE now (and ends a run in progress, incomplete).
+    /// Sends SAFE now (and ends a run in progress, incomplete), and says so in red.
     void emergencyStop();
 
 signals:
     /// A run was recorded (complete or not) into `sessionFolder`: the session should reload.
     void runRecorded(const QString& sessionFolder, const QString& run, bool complete);
+    /// The link to a rig came up (identified) or went down.
+    void connectionChanged(bool connected);
     /// One line for the log panel.
     void message(const QString& line);
 
 private:
     void buildUi();
     void toggleConnection();
+    void connectTo(const QString& path);
     void startRecording();
     void stopRecording();
-    void makeRecorder();
     void dropRecorder();
-    void onIdentified(const QString& rigLine);
+    void onIdentified();
+    void onReady();
     void onSample(qulonglong row, double t, const QVector<double>& duties,
                   const QVector<double>& pressures, const QVector<double>& outputs);
     void onProgress(qulonglong received, qulonglong dropped, qulonglong duplicates,
                     qulonglong malformed, qulonglong planned);
-    void onFinished(bool complete, const QString& reason);
+    void onRunFinished(const kw::serial::RecordingOutcome& outcome);
+    void onSafeReported(bool acknowledged);
+    void onLinkClosed(const QString& reason);
+    /// Re-reads the session (its runs, whether it fits the rig), proposes a free run name and
+    /// decides whether Start is offered.
+    void checkTarget();
+    void showStatus(const QString& text, bool alarm = false);
+    void resetInputGraphs(int channels);
     void updatePreview();
     void updateButtons();
     void replotLive();
+    [[nodiscard]] QString portPath() const;
     [[nodiscard]] kw::serial::RecordingPlan currentPlan() const;
 
     QComboBox* port_ = nullptr;
@@ -80,25 +112,33 @@ private:
     QDoubleSpinBox* hi_ = nullptr;
     QSpinBox* seed_ = nullptr;
     QComboBox* role_ = nullptr;
-    QCustomPlot* preview_ = nullptr;
     QPushButton* start_ = nullptr;
     QPushButton* stop_ = nullptr;
     QPushButton* emergency_ = nullptr;
-    QCustomPlot* inputsPlot_ = nullptr;
+    QTabWidget* pages_ = nullptr;       ///< Rig, Excitation, Live
+    QCustomPlot* preview_ = nullptr;    ///< the planned excitation (Excitation page)
+    QCustomPlot* inputsPlot_ = nullptr; ///< the preview (dashed) under the live duties
     QCustomPlot* pressuresPlot_ = nullptr;
     QCustomPlot* outputsPlot_ = nullptr;
-    QLabel* counters_ = nullptr;
+    QLabel* blockerLabel_ = nullptr;
+    ElidedLabel* counters_ = nullptr;
     QLabel* status_ = nullptr;
 
     kw::serial::RecorderThread recorderThread_{QStringLiteral("serial-recorder")};
     kw::serial::Recorder* recorder_ = nullptr; ///< recorderThread_'s, lives on its thread
+    std::unique_ptr<kw::serial::VirtualRigThread> virtualRig_; ///< a rig started here
+    koopman::protocol::RigDescription rig_; ///< the connected rig's table (a copy)
+    bool identified_ = false;
     bool ready_ = false;
     bool recording_ = false;
-    int inputs_ = 1; ///< channels of the identified rig (preview before: 1)
+    bool userDisconnect_ = false;
+    QString connectedPath_;
+    QString blocker_;
+    QStringList sessionRuns_; ///< runs of the session folder, as last read
+    int inputs_ = 1;          ///< channels of the identified rig (preview before: 1)
     double samplePeriod_ = 0.1;
     QElapsedTimer elapsed_;
     QTimer replotTimer_;
-    qulonglong planned_ = 0;
 };
 
 } // namespace kw

@@ -46,8 +46,10 @@ QString rigAnnouncementFolder() {
 
 QList<RigPort> availableRigPorts(const QString& announcements, const QString& linkFolder) {
     QList<RigPort> ports;
+    QList<RigPort> onBoard; // /dev/ttyS*: the PC's own UARTs, rarely a rig: listed last
     for (const QSerialPortInfo& info : QSerialPortInfo::availablePorts())
-        add(ports, info.systemLocation(), info.description());
+        add(info.portName().startsWith(QLatin1String("ttyS")) ? onBoard : ports,
+            info.systemLocation(), info.description());
 
     // Announced virtual rigs: "<pid>-<n>.rig" holding the device path and the rig's name.
     const QDir dir(announcements);
@@ -60,10 +62,7 @@ QList<RigPort> availableRigPorts(const QString& announcements, const QString& li
         const QStringList lines = QString::fromUtf8(file.read(4096)).split(QLatin1Char('\n'));
         const QString path = lines.value(0).trimmed();
         if (isPty(path))
-            add(ports, path,
-                QStringLiteral("virtual rig %1 (process %2)")
-                    .arg(lines.value(1).trimmed())
-                    .arg(pid));
+            add(ports, path, QStringLiteral("virtual rig %1").arg(lines.value(1).trimmed()));
     }
 
     // Links to ptys (socat pty,link=/tmp/ttyV0): listed under the link's own name.
@@ -74,6 +73,8 @@ QList<RigPort> availableRigPorts(const QString& announcements, const QString& li
             add(ports, f.absoluteFilePath(),
                 QStringLiteral("link to %1").arg(f.canonicalFilePath()));
     }
+    for (const RigPort& p : onBoard)
+        add(ports, p.path, p.description);
     return ports;
 }
 

@@ -21,7 +21,8 @@ struct RigPort {
 [[nodiscard]] QString rigAnnouncementFolder();
 
 /// The ports to offer, each path once: the system's serial ports, then the announced virtual
-/// rigs whose process is alive and whose device exists, then the /tmp links to ptys.
+/// rigs whose process is alive and whose device exists, the /tmp links to ptys, and last the
+/// on-board UARTs (/dev/ttyS*), rarely a rig.
 /// `announcements` and `linkFolder` are for tests.
 [[nodiscard]] QList<RigPort>
 availableRigPorts(const QString& announcements = rigAnnouncementFolder(),

@@ -10,6 +10,7 @@
 #include "serial/SerialPortTransport.h"
 #include "serial/VirtualRigThread.h"
 
+#include <QAbstractItemView>
 #include <QComboBox>
 #include <QDateTime>
 #include <QDoubleSpinBox>
@@ -52,10 +53,11 @@ void ensureGraphs(QCustomPlot* plot, int count) {
     }
 }
 
+// A short axis label: the unit alone fits a plot 70 px high; what it is goes in the tooltip.
 QString unitLabel(const QString& what, const std::vector<koopman::protocol::ChannelLine>& list) {
     if (list.empty())
         return what;
-    return QStringLiteral("%1 (%2)").arg(what, QString::fromStdString(list.front().unit));
+    return QString::fromStdString(list.front().unit);
 }
 
 } // namespace
@@ -185,6 +187,7 @@ void SerialPanel::buildUi() {
     session_->setPlaceholderText(tr("session folder (created from the rig if new)"));
     auto* browse = new QPushButton(tr("…"), excitation);
     browse->setToolTip(tr("Choose the session folder"));
+    browse->setFixedWidth(browse->fontMetrics().horizontalAdvance(QStringLiteral("……")) + 16);
     run_ = new QLineEdit(QStringLiteral("rec-01"), excitation);
     run_->setObjectName(QStringLiteral("serialRun"));
     const auto spin = [excitation](double lo, double hi, double value, int decimals,
@@ -300,6 +303,8 @@ void SerialPanel::refreshPorts() {
                                .arg(QLatin1String(rig)),
                            Qt::ToolTipRole);
     }
+    // The list shows whole entries even when the box is narrow.
+    port_->view()->setMinimumWidth(port_->view()->sizeHintForColumn(0) + 24);
     if (!current.isEmpty())
         port_->setCurrentText(current);
 }
@@ -501,9 +506,20 @@ void SerialPanel::onIdentified() {
         hi_->setValue(rig_.inputs.front().max);
     }
     inputsPlot_->yAxis->setLabel(unitLabel(tr("duty"), rig_.inputs));
-    preview_->yAxis->setLabel(unitLabel(tr("planned duty"), rig_.inputs));
+    preview_->yAxis->setLabel(unitLabel(tr("duty"), rig_.inputs));
     pressuresPlot_->yAxis->setLabel(unitLabel(tr("pressure"), rig_.pressures));
     outputsPlot_->yAxis->setLabel(unitLabel(tr("output"), rig_.outputs));
+    const auto names = [](const std::vector<koopman::protocol::ChannelLine>& list) {
+        QStringList n;
+        for (const auto& c : list)
+            n << QStringLiteral("%1 [%2]").arg(QString::fromStdString(c.name),
+                                               QString::fromStdString(c.unit));
+        return n.join(QStringLiteral(", "));
+    };
+    inputsPlot_->setToolTip(
+        tr("Duties %1 — dashed: planned, solid: applied by the rig").arg(names(rig_.inputs)));
+    pressuresPlot_->setToolTip(tr("Pressures %1").arg(names(rig_.pressures)));
+    outputsPlot_->setToolTip(tr("Outputs %1").arg(names(rig_.outputs)));
     QSettings().setValue(kPortKey, portPath()); // remembered: next time it is preselected
     resetInputGraphs(inputs_);
     updatePreview();
@@ -548,11 +564,13 @@ void SerialPanel::stopRecording() {
         QMetaObject::invokeMethod(recorder_, &kw::serial::Recorder::stop, Qt::QueuedConnection);
 }
 
+// The red line is short enough for its two lines at a laptop's dock width; the details (the
+// port, the run ended) go to its tooltip and the log.
 void SerialPanel::emergencyStop() {
     const QString at = QTime::currentTime().toString(QStringLiteral("HH:mm:ss"));
     if (!recorder_) {
-        showStatus(tr("EMERGENCY STOP %1: no rig is connected, so nothing could be sent. Make "
-                      "the rig safe by hand.")
+        showStatus(tr("EMERGENCY STOP %1: no rig connected, nothing sent — make the rig safe by "
+                      "hand.")
                        .arg(at),
                    true);
         emit message(tr("serial: EMERGENCY STOP — no rig connected, nothing sent"));
@@ -560,27 +578,25 @@ void SerialPanel::emergencyStop() {
     }
     QMetaObject::invokeMethod(recorder_, &kw::serial::Recorder::emergencyStop,
                               Qt::QueuedConnection);
-    showStatus(
-        tr("EMERGENCY STOP %1: SAFE sent to %2%3 — waiting for the rig to acknowledge …")
-            .arg(at, connectedPath_,
-                 recording_ ? tr("; run %1 ends incomplete (kept)").arg(run_->text()) : QString()),
-        true);
-    emit message(tr("serial: EMERGENCY STOP — SAFE sent to %1").arg(connectedPath_));
+    const QString run =
+        recording_ ? tr("; run %1 ended incomplete (kept)").arg(run_->text()) : QString();
+    showStatus(tr("EMERGENCY STOP %1: SAFE sent — waiting for the rig to answer …").arg(at), true);
+    status_->setToolTip(tr("SAFE sent to %1 at %2%3").arg(connectedPath_, at, run));
+    emit message(tr("serial: EMERGENCY STOP — SAFE sent to %1%2").arg(connectedPath_, run));
 }
 
 void SerialPanel::onSafeReported(bool acknowledged) {
-    const QString text = status_->text().section(QStringLiteral(" — "), 0, 0);
+    const QString head = status_->text().section(QStringLiteral(" — "), 0, 0);
+    const QString details = status_->toolTip();
     if (acknowledged) {
-        showStatus(
-            tr("%1 — the rig acknowledged (STOPPED): valves closed, chambers vented.").arg(text),
-            true);
+        showStatus(tr("%1 — rig acknowledged (STOPPED): it is safe.").arg(head), true);
         emit message(tr("serial: the rig acknowledged SAFE (STOPPED)"));
     } else {
-        showStatus(
-            tr("%1 — NO answer from the rig within 1 s: make sure it is safe by hand.").arg(text),
-            true);
+        showStatus(tr("%1 — NO answer from the rig within 1 s: make it safe by hand!").arg(head),
+                   true);
         emit message(tr("serial: the rig did not acknowledge SAFE within 1 s"));
     }
+    status_->setToolTip(details);
 }
 
 void SerialPanel::onSample(qulonglong, double t, const QVector<double>& duties,
@@ -597,8 +613,11 @@ void SerialPanel::onSample(qulonglong, double t, const QVector<double>& duties,
 }
 
 void SerialPanel::replotLive() {
+    // Time runs over the whole planned run: the plots grow to the right, never rescale in x.
+    const double end = std::max(duration_->value(), samplePeriod_);
     for (QCustomPlot* p : {inputsPlot_, pressuresPlot_, outputsPlot_}) {
         p->rescaleAxes();
+        p->xAxis->setRange(0.0, end);
         p->replot(QCustomPlot::rpQueuedReplot);
     }
 }
@@ -636,7 +655,8 @@ void SerialPanel::onRunFinished(const kw::serial::RecordingOutcome& outcome) {
                                .arg(outcome.counts.malformed));
     // An emergency stop keeps its red line; anything else says how the run ended.
     if (!status_->text().startsWith(tr("EMERGENCY STOP")))
-        showStatus(outcome.complete     ? tr("Run %1 recorded: %2.").arg(run, reason)
+        showStatus(outcome.complete
+                       ? tr("Run %1 recorded, complete: %2 samples.").arg(run).arg(outcome.onDisk)
                    : outcome.runCreated ? tr("Run %1 ended incomplete (kept): %2").arg(run, reason)
                                         : tr("Run %1 not recorded: %2").arg(run, reason));
     emit message(tr("serial: %1: %2").arg(run, reason));

@@ -283,7 +283,7 @@ private slots:
     void emergencyStopSaysWhatHappenedInRed() {
         kw::SerialPanel idle;
         idle.emergencyStop(); // no rig: said so, in red
-        QVERIFY2(statusText(idle).contains(QStringLiteral("no rig is connected")),
+        QVERIFY2(statusText(idle).contains(QStringLiteral("no rig connected")),
                  qPrintable(statusText(idle)));
         QVERIFY(idle.findChild<QLabel*>(QStringLiteral("serialStatus"))
                     ->styleSheet()
@@ -293,6 +293,8 @@ private slots:
         options.speed = 1; // real time: the 60 s run is still going when we stop it
         kwtest::RigHarness rig(options);
         kw::SerialPanel panel;
+        panel.resize(380, 420); // the Serial dock's size at 1366x768
+        panel.show();
         panel.setSessionFolder(rig.dir.filePath(QStringLiteral("estop-session")));
         QVERIFY(connectPanel(panel, rig.server->devicePath()));
         QSignalSpy recorded(&panel, &kw::SerialPanel::runRecorded);
@@ -306,13 +308,17 @@ private slots:
                  qPrintable(statusText(panel)));
         QVERIFY(statusText(panel).contains(QStringLiteral("SAFE sent")));
         QTRY_VERIFY_WITH_TIMEOUT(
-            statusText(panel).contains(QStringLiteral("the rig acknowledged (STOPPED)")), 3000);
+            statusText(panel).contains(QStringLiteral("rig acknowledged (STOPPED)")), 3000);
         QVERIFY(panel.findChild<QLabel*>(QStringLiteral("serialStatus"))
                     ->styleSheet()
                     .contains(QStringLiteral("#b00020")));
         QTRY_COMPARE_WITH_TIMEOUT(recorded.count(), 1, 3000);
         QCOMPARE(recorded.at(0).at(2).toBool(), false); // kept, incomplete
         QVERIFY(panel.isConnected());                   // the rig is safe and still there
+        auto* red = panel.findChild<QLabel*>(QStringLiteral("serialStatus"));
+        QVERIFY2(red->heightForWidth(red->width()) <= red->height(), // the whole line is seen
+                 qPrintable(QStringLiteral("%1 px needed, %2 px high at %3 px wide")
+                                .arg(red->heightForWidth(red->width())).arg(red->height()).arg(red->width())));
         QVERIFY(count(rig.log(), "rx", koopman::protocol::MessageKind::Safe) >= 1);
     }
 

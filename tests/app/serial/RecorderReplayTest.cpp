@@ -12,6 +12,7 @@
 #include "serial/Recorder.h"
 #include "serial/ReplayTransport.h"
 
+#include <QDir>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -290,6 +291,69 @@ private slots:
         checkSession(r, stream.sent(), {});
     }
 
+    // keepLink (the Serial panel): the run ends, the link stays; SAFE and PING are sent and the
+    // rig's PONG makes the recorder Ready again, without a new HELLO.
+    void keepLinkEndsTheRunNotTheLink() {
+        RigStream stream;
+        stream.handshake().samples(0, 10).stopped().stopped().line("PONG");
+        QTemporaryDir dir;
+        const QString file = QDir(dir.path()).filePath(QStringLiteral("keep.bytes"));
+        QVERIFY(stream.save(file));
+        kw::serial::ReplayOptions open;
+        open.disconnectAtEnd = false;
+        kw::serial::RecordingPlan plan;
+        plan.session = QDir(dir.path()).filePath(QStringLiteral("keep-session")).toStdString();
+        plan.run = "rec-01";
+        plan.duration = 1.0; // 10 samples
+        plan.keepLink = true;
+        auto transport = std::make_unique<kw::serial::ReplayTransport>(file, open);
+        kw::serial::ReplayTransport* replay = transport.get();
+        kw::serial::Recorder recorder(plan, std::move(transport));
+        QSignalSpy runs(&recorder, &kw::serial::Recorder::runFinished);
+        QSignalSpy ready(&recorder, &kw::serial::Recorder::ready);
+        QSignalSpy finished(&recorder, &kw::serial::Recorder::finished);
+        recorder.start();
+        QTRY_COMPARE_WITH_TIMEOUT(ready.count(), 2, 5000); // after the handshake, after the run
+        QCOMPARE(runs.count(), 1);
+        const auto outcome = runs.at(0).at(0).value<kw::serial::RecordingOutcome>();
+        QVERIFY2(outcome.complete, outcome.reason.c_str());
+        QCOMPARE(outcome.run, std::string("rec-01"));
+        QCOMPARE(outcome.counts.received, std::size_t(10));
+        QVERIFY(recorder.isReady());
+        QVERIFY(replay->isOpen());
+        QCOMPARE(finished.count(), 0);
+        const QByteArray written = replay->written();
+        QCOMPARE(written.count("HELLO"), 1);
+        QVERIFY(written.lastIndexOf("PING") > written.lastIndexOf("STOP"));
+    }
+
+    // An emergency stop the rig does not answer is reported as such after 1 s.
+    void emergencyStopWithoutAnswerIsReported() {
+        RigStream stream;
+        stream.handshake();
+        QTemporaryDir dir;
+        const QString file = QDir(dir.path()).filePath(QStringLiteral("mute.bytes"));
+        QVERIFY(stream.save(file));
+        kw::serial::ReplayOptions open;
+        open.disconnectAtEnd = false; // the rig goes silent after its handshake
+        kw::serial::RecordingPlan plan;
+        plan.session = QDir(dir.path()).filePath(QStringLiteral("mute-session")).toStdString();
+        plan.run = "rec-01";
+        plan.duration = 1.0;
+        plan.keepLink = true;
+        auto transport = std::make_unique<kw::serial::ReplayTransport>(file, open);
+        kw::serial::ReplayTransport* replay = transport.get();
+        kw::serial::Recorder recorder(plan, std::move(transport));
+        QSignalSpy ready(&recorder, &kw::serial::Recorder::ready);
+        QSignalSpy safe(&recorder, &kw::serial::Recorder::safeReported);
+        recorder.connectRig();
+        QTRY_COMPARE_WITH_TIMEOUT(ready.count(), 1, 5000);
+        recorder.emergencyStop();
+        QVERIFY(replay->written().contains("SAFE"));
+        QTRY_COMPARE_WITH_TIMEOUT(safe.count(), 1, 3000);
+        QCOMPARE(safe.at(0).at(0).toBool(), false);
+    }
+
     void hostBytesAreAlsoWrittenToAFile() {
         RigStream stream;
         stream.handshake().samples(0, 5).stopped();
@@ -357,31 +421,41 @@ private slots:
         QTest::addColumn<QString>("rig");
         QTest::addColumn<QStringList>("channels");
         QTest::addColumn<QString>("words");
-        const QString rig = QStringLiteral("RIG proto=1 name=bad ts=0.1 inputs=1 pressures=1 outputs=1");
+        const QString rig =
+            QStringLiteral("RIG proto=1 name=bad ts=0.1 inputs=1 pressures=1 outputs=1");
         const QString in = QStringLiteral("CH in 1 duty counts 51.2 153.6");
         const QString p = QStringLiteral("CH p 1 chamber kPa 0 100");
         const QString out = QStringLiteral("CH out 1 angle deg -10 120");
-        QTest::newRow("proto=2") << QStringLiteral("RIG proto=2 name=bad ts=0.1 inputs=1 pressures=1 outputs=1")
-                                 << QStringList{in, p, out}
-                                 << QStringLiteral("the rig speaks protocol version 2, this host speaks version 1");
-        QTest::newRow("ts=0") << QStringLiteral("RIG proto=1 name=bad ts=0 inputs=1 pressures=1 outputs=1")
+        QTest::newRow("proto=2")
+            << QStringLiteral("RIG proto=2 name=bad ts=0.1 inputs=1 pressures=1 outputs=1")
+            << QStringList{in, p, out}
+            << QStringLiteral("the rig speaks protocol version 2, this host speaks version 1");
+        QTest::newRow("ts=0") << QStringLiteral(
+                                     "RIG proto=1 name=bad ts=0 inputs=1 pressures=1 outputs=1")
                               << QStringList{in, p, out}
                               << QStringLiteral("not a plausible sample period");
-        QTest::newRow("ts absurd") << QStringLiteral("RIG proto=1 name=bad ts=1000000 inputs=1 pressures=1 outputs=1")
-                                   << QStringList{in, p, out}
-                                   << QStringLiteral("ts=1000000 s is not a plausible sample period");
-        QTest::newRow("no outputs") << QStringLiteral("RIG proto=1 name=bad ts=0.1 inputs=1 pressures=1 outputs=0")
-                                    << QStringList{in, p}
-                                    << QStringLiteral("outputs >= 1");
-        QTest::newRow("MIN > MAX") << rig << QStringList{QStringLiteral("CH in 1 duty counts 153.6 51.2"), p, out}
-                                   << QStringLiteral("channel in 1 'duty': MIN 153.6 is above MAX 51.2");
-        QTest::newRow("named t") << rig << QStringList{in, p, QStringLiteral("CH out 1 t deg -10 120")}
+        QTest::newRow("ts absurd")
+            << QStringLiteral("RIG proto=1 name=bad ts=1000000 inputs=1 pressures=1 outputs=1")
+            << QStringList{in, p, out}
+            << QStringLiteral("ts=1000000 s is not a plausible sample period");
+        QTest::newRow("no outputs")
+            << QStringLiteral("RIG proto=1 name=bad ts=0.1 inputs=1 pressures=1 outputs=0")
+            << QStringList{in, p} << QStringLiteral("outputs >= 1");
+        QTest::newRow("MIN > MAX")
+            << rig << QStringList{QStringLiteral("CH in 1 duty counts 153.6 51.2"), p, out}
+            << QStringLiteral("channel in 1 'duty': MIN 153.6 is above MAX 51.2");
+        QTest::newRow("named t") << rig
+                                 << QStringList{in, p, QStringLiteral("CH out 1 t deg -10 120")}
                                  << QStringLiteral("it is named 't', the name of the time column");
-        QTest::newRow("a,b") << rig << QStringList{in, p, QStringLiteral("CH out 1 a,b deg -10 120")}
+        QTest::newRow("a,b") << rig
+                             << QStringList{in, p, QStringLiteral("CH out 1 a,b deg -10 120")}
                              << QStringLiteral("its name 'a,b' may hold only printable ASCII");
-        QTest::newRow("quote") << rig << QStringList{in, p, QStringLiteral("CH out 1 a\"b deg -10 120")}
-                               << QStringLiteral("may hold only printable ASCII characters other than");
-        QTest::newRow("twice") << rig << QStringList{in, QStringLiteral("CH p 1 duty kPa 0 100"), out}
+        QTest::newRow("quote") << rig
+                               << QStringList{in, p, QStringLiteral("CH out 1 a\"b deg -10 120")}
+                               << QStringLiteral(
+                                      "may hold only printable ASCII characters other than");
+        QTest::newRow("twice") << rig
+                               << QStringList{in, QStringLiteral("CH p 1 duty kPa 0 100"), out}
                                << QStringLiteral("channel p 1 is named 'duty' like channel in 1");
         QTest::newRow("control character")
             << rig << QStringList{in, p, QStringLiteral("CH out 1 an\x01gle deg -10 120")}
@@ -417,8 +491,8 @@ private slots:
     void badRunNameIsRefusedBeforeConnecting() {
         RigStream stream;
         stream.handshake().samples(0, 10).stopped();
-        for (const std::string& name : {std::string(10000, 'r'), std::string("a\nb"),
-                                        std::string("../x")}) {
+        for (const std::string& name :
+             {std::string(10000, 'r'), std::string("a\nb"), std::string("../x")}) {
             Replay r;
             r.runName = name;
             QVERIFY(r.run(stream, 1.0));
@@ -461,8 +535,8 @@ private slots:
                  why.c_str());
         QCOMPARE(r.outcome.counts.received, onDisk + 1); // the one that did not fit was received
         // Every sample the rig sent up to the fault is the run, whole; the entry says so.
-        const std::vector<Message> rows(stream.sent().begin(),
-                                        stream.sent().begin() + static_cast<std::ptrdiff_t>(onDisk));
+        const std::vector<Message> rows(
+            stream.sent().begin(), stream.sent().begin() + static_cast<std::ptrdiff_t>(onDisk));
         checkSession(r, rows, {});
         const nlohmann::json rec = r.recording();
         QCOMPARE(rec["complete"].get<bool>(), false);

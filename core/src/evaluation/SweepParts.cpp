@@ -52,7 +52,7 @@ ShardOf checkHeader(const SweepPartFile& part) {
     const json& d = part.document;
     if (!d.is_object() || d.value("format", std::string()) != kSweepPartFormat)
         bad(part, std::string("not a sweep part (expected \"format\": \"") + kSweepPartFormat +
-                      "\", written by sweep --shard I/N --out PART.json)");
+                      "\", as a shard of a sharded sweep writes it)");
     if (!d.contains("version") || !d["version"].is_number_integer() ||
         d["version"].get<int>() != kSweepPartVersion)
         bad(part, "sweep part version " + d.value("version", json()).dump() +

@@ -1,7 +1,7 @@
 #include "gui/serial/SerialPanel.h"
 
 #include "gui/plots/PlotStyle.h"
-#include "gui/serial/ElidedLabel.h"
+#include "gui/panels/ElidedLabel.h"
 #include "gui/serial/RigIdentityText.h"
 #include "gui/serial/RunNames.h"
 #include "koopman/data/RecordingStore.h"
@@ -122,7 +122,7 @@ void SerialPanel::buildUi() {
     blockerLabel_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
     blockerLabel_->setFixedHeight(line * 2 + 2);
     blockerLabel_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
-    counters_ = new ElidedLabel(this);
+    counters_ = new ElidedLabel(1, this);
     counters_->setObjectName(QStringLiteral("serialCounters"));
     status_ = new QLabel(this);
     status_->setObjectName(QStringLiteral("serialStatus"));
@@ -626,7 +626,7 @@ void SerialPanel::onProgress(qulonglong received, qulonglong dropped, qulonglong
                              qulonglong malformed, qulonglong planned) {
     const double remaining =
         static_cast<double>(planned - std::min(planned, received)) * samplePeriod_;
-    counters_->setText(tr("%1: %2 / %3 samples · dropped %4 · duplicates %5 · malformed %6 · "
+    counters_->setFullText(tr("%1: %2 / %3 samples · dropped %4 · duplicates %5 · malformed %6 · "
                           "%7 s elapsed · %8 s left")
                            .arg(run_->text())
                            .arg(received)
@@ -645,7 +645,7 @@ void SerialPanel::onRunFinished(const kw::serial::RecordingOutcome& outcome) {
     const QString run = QString::fromStdString(outcome.run);
     const QString reason = QString::fromStdString(outcome.reason);
     if (outcome.runCreated)
-        counters_->setText(tr("%1: %2 of %3 samples on disk · dropped %4 · duplicates %5 · "
+        counters_->setFullText(tr("%1: %2 of %3 samples on disk · dropped %4 · duplicates %5 · "
                               "malformed %6")
                                .arg(run)
                                .arg(outcome.onDisk)

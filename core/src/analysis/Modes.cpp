@@ -1,8 +1,7 @@
 #include "koopman/analysis/Modes.h"
 
 #include "koopman/Error.h"
-
-#include <Eigen/Eigenvalues>
+#include "koopman/models/Blas.h"
 
 #include <algorithm>
 #include <cmath>
@@ -16,11 +15,15 @@ std::vector<std::complex<double>> eigenvaluesByModulus(const Matrix& a) {
     std::vector<std::complex<double>> out;
     if (a.rows() == 0)
         return out;
-    Eigen::EigenSolver<Matrix> solver(a, /*computeEigenvectors=*/false);
-    if (solver.info() != Eigen::Success)
+    // LAPACK's DGEEV (blas::generalEigenvalues, as the stability check uses): Eigen's
+    // EigenSolver is a large template to instantiate for the same numbers.
+    if (!a.allFinite())
+        throw NumericalError("eigenvalues: the " + std::to_string(a.rows()) + " x " +
+                             std::to_string(a.rows()) + " state matrix holds a non-finite value");
+    Eigen::VectorXcd values;
+    if (!blas::generalEigenvalues(Matrix(a), values))
         throw NumericalError("eigenvalues: the QR iteration on the " + std::to_string(a.rows()) +
                              " x " + std::to_string(a.rows()) + " state matrix did not converge");
-    const auto& values = solver.eigenvalues();
     out.assign(values.data(), values.data() + values.size());
     std::stable_sort(out.begin(), out.end(),
                      [](const std::complex<double>& x, const std::complex<double>& y) {

@@ -298,6 +298,45 @@ bool choleskySolve(Matrix&& a, Matrix& b) {
                           b.data(), n) == 0;
 }
 
+bool thinSvd(Matrix&& a, SingularVectors which, ThinSvd& out) {
+    pinOpenBlasToOneThread();
+    const blasint rows = dim(a.rows(), "rows"), cols = dim(a.cols(), "columns");
+    const blasint k = std::min(rows, cols);
+    const bool left = which == SingularVectors::Left || which == SingularVectors::Both;
+    const bool right = which == SingularVectors::Right || which == SingularVectors::Both;
+    out.values.resize(k);
+    out.u.resize(left ? rows : 0, left ? k : 0);
+    out.v.resize(right ? cols : 0, right ? k : 0);
+    if (k == 0) {
+        out.u.setZero();
+        out.v.setZero();
+        return true;
+    }
+    if (!a.allFinite())
+        return false;
+    Matrix vt(right ? k : 1, right ? cols : 1);
+    Vector superb(std::max<blasint>(1, k - 1));
+    const lapack_int info = LAPACKE_dgesvd(
+        LAPACK_COL_MAJOR, left ? 'S' : 'N', right ? 'S' : 'N', rows, cols, a.data(), rows,
+        out.values.data(), left ? out.u.data() : nullptr, left ? rows : 1,
+        right ? vt.data() : nullptr, right ? k : 1, superb.data());
+    if (info != 0)
+        return false;
+    if (right)
+        out.v = vt.transpose();
+    return true;
+}
+
+bool householderInPlace(Eigen::Ref<Matrix> a) {
+    pinOpenBlasToOneThread();
+    const blasint rows = dim(a.rows(), "rows"), cols = dim(a.cols(), "columns");
+    if (rows == 0 || cols == 0)
+        return true;
+    Vector tau(std::min(rows, cols));
+    return LAPACKE_dgeqrf(LAPACK_COL_MAJOR, rows, cols, a.data(), leading(a.outerStride(), rows),
+                          tau.data()) == 0;
+}
+
 std::string libraryInfo() {
     const char* config = openblas_get_config();
     const char* core = openblas_get_corename();

@@ -1,9 +1,7 @@
 #include "koopman/models/N4sid.h"
 
 #include "koopman/Error.h"
-
-#include <Eigen/QR>
-#include <Eigen/SVD>
+#include "koopman/models/Blas.h"
 
 #include <algorithm>
 #include <cmath>
@@ -19,9 +17,11 @@ namespace {
 /// dropped instead of amplified, far below any singular value that carries signal.
 constexpr double kRelativeRank = 1e-10;
 
-/// The SVDs of the subspace step are JacobiSVD: the matrices are small (at most a few hundred
-/// columns), and Eigen 3.4.0's BDCSVD returned NaN for the row space of [U_f; W_p] of exact
-/// data (a wide, exactly rank-deficient block of the LQ factor).
+/// The SVDs and QRs here are LAPACK's (blas::thinSvd, DGESVD; blas::householderInPlace,
+/// DGEQRF): Eigen 3.4.0's BDCSVD returned NaN for the row space of [U_f; W_p] of exact data (a
+/// wide, exactly rank-deficient block of the LQ factor), where DGESVD's QR iteration does not;
+/// and Eigen's decompositions instantiated here were a large part of this file's compile time
+/// (docs/sanitizers-and-fuzzing.md).
 
 /// Rows of a data matrix handed to one Householder QR of the streamed factorization.
 constexpr Index kBlockRows = 2048;
@@ -35,7 +35,7 @@ void throwIfCancelled(CancelFlag cancel) {
 /// matrix never exists whole): R_new = triangle(QR([R_old; block])).
 ///
 /// One buffer holds R in its top `cols` rows and the next block below; the QR runs in place
-/// (HouseholderQR on a Ref), so no block allocates: the blocks are megabytes, and allocating
+/// (LAPACK DGEQRF on the buffer), so no block allocates: the blocks are megabytes, and allocating
 /// them anew each time spent more in page faults than in the factorization.
 class TriangularAccumulator {
 public:
@@ -52,8 +52,8 @@ public:
     void absorb(Index filled) {
         if (filled == 0)
             return;
-        Eigen::Ref<Matrix> stacked = work_.topRows(cols_ + filled);
-        const Eigen::HouseholderQR<Eigen::Ref<Matrix>> qr(stacked);
+        if (!blas::householderInPlace(work_.topRows(cols_ + filled)))
+            throw NumericalError("ssm: the QR of the block-Hankel data failed");
         work_.topRows(cols_).triangularView<Eigen::StrictlyLower>().setZero();
     }
 
@@ -66,10 +66,21 @@ private:
     Matrix work_;
 };
 
+/// The thin SVD of M, or a NumericalError naming the block that failed.
+blas::ThinSvd svdOf(const Matrix& M, blas::SingularVectors which) {
+    blas::ThinSvd svd;
+    if (!blas::thinSvd(Matrix(M), which, svd))
+        throw NumericalError("ssm: the SVD of a " + std::to_string(M.rows()) + " x " +
+                             std::to_string(M.cols()) +
+                             " block of the identification did not converge "
+                             "(or the block holds a non-finite value)");
+    return svd;
+}
+
 /// Min-norm X of M X = rhs with singular values below kRelativeRank·σ_max of M dropped.
 Matrix truncatedSolve(const Matrix& M, const Matrix& rhs) {
-    const Eigen::JacobiSVD<Matrix> svd(M, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    const Vector& sigma = svd.singularValues();
+    const blas::ThinSvd svd = svdOf(M, blas::SingularVectors::Both);
+    const Vector& sigma = svd.values;
     Matrix x = Matrix::Zero(M.cols(), rhs.cols());
     if (sigma.size() == 0 || sigma(0) <= 0.0)
         return x;
@@ -78,7 +89,7 @@ Matrix truncatedSolve(const Matrix& M, const Matrix& rhs) {
     for (Index i = 0; i < sigma.size(); ++i)
         if (sigma(i) > tol)
             inverse(i) = 1.0 / sigma(i);
-    x = svd.matrixV() * inverse.asDiagonal() * (svd.matrixU().transpose() * rhs);
+    x = svd.v * inverse.asDiagonal() * (svd.u.transpose() * rhs);
     return x;
 }
 
@@ -192,13 +203,13 @@ namespace {
 /// persistently exciting of order 2s, exact data) drops its null directions instead of
 /// turning rounding into signal.
 Matrix rowSpace(const Matrix& M) {
-    const Eigen::JacobiSVD<Matrix> svd(M, Eigen::ComputeThinV);
-    const Vector& sigma = svd.singularValues();
+    const blas::ThinSvd svd = svdOf(M, blas::SingularVectors::Right);
+    const Vector& sigma = svd.values;
     Index rank = 0;
     if (sigma.size() > 0 && sigma(0) > 0.0)
         while (rank < sigma.size() && sigma(rank) > kRelativeRank * sigma(0))
             ++rank;
-    return svd.matrixV().leftCols(rank);
+    return svd.v.leftCols(rank);
 }
 
 /// Rows of X projected onto the row space of B (both in the coordinates of the LQ factor:
@@ -227,8 +238,8 @@ N4sidSubspace n4sidSubspace(const Matrix& L, int s, Index m, Index n) {
     // span the extended observability matrix.
     const Matrix r1 = Wp - projectOnto(Wp, Uf);
     const Matrix r2 = Yf - projectOnto(Yf, Uf);
-    const Eigen::JacobiSVD<Matrix> svd(projectOnto(r2, r1), Eigen::ComputeThinU);
-    return {svd.matrixU(), svd.singularValues()};
+    const blas::ThinSvd svd = svdOf(projectOnto(r2, r1), blas::SingularVectors::Left);
+    return {svd.u, svd.values};
 }
 
 void systemFromStateRegression(const Matrix& L, const Matrix& gamma, int s, Index m, Index n,
@@ -273,16 +284,16 @@ struct SegmentFactor {
 SegmentFactor factorSegment(const Matrix& R, Index nx, Index shared) {
     const Index cols = nx + shared + 1;
     const Matrix top = R.topRows(nx);
-    const Eigen::BDCSVD<Matrix> svd(top.leftCols(nx), Eigen::ComputeFullU | Eigen::ComputeFullV);
-    const Vector& sigma = svd.singularValues();
+    const blas::ThinSvd svd = svdOf(top.leftCols(nx), blas::SingularVectors::Both); // square
+    const Vector& sigma = svd.values;
     Index rank = 0;
     if (sigma.size() > 0 && sigma(0) > 0.0)
         while (rank < sigma.size() && sigma(rank) > kRelativeRank * sigma(0))
             ++rank;
-    const Matrix rotated = svd.matrixU().transpose() * top; // rows along U's columns
+    const Matrix rotated = svd.u.transpose() * top; // rows along U's columns
     SegmentFactor f;
     f.solveRows = rotated.topRows(rank);
-    f.pinvR11 = svd.matrixV().leftCols(rank) * sigma.head(rank).cwiseInverse().asDiagonal();
+    f.pinvR11 = svd.v.leftCols(rank) * sigma.head(rank).cwiseInverse().asDiagonal();
     f.thetaRows.resize(nx - rank + shared + 1, shared + 1);
     f.thetaRows << rotated.bottomRows(nx - rank).rightCols(shared + 1),
         R.bottomRows(cols - nx).rightCols(shared + 1);

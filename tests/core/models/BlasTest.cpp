@@ -12,6 +12,7 @@
 #include <QObject>
 #include <QtTest>
 
+#include <limits>
 #include <tuple>
 
 using namespace koopman;
@@ -129,6 +130,74 @@ private slots:
         QVERIFY(blas::symmetricSpectralSolve(gram, c, pseudoInverse, x));
         const Matrix expected = gram.completeOrthogonalDecomposition().pseudoInverse() * c;
         QVERIFY((x - expected).norm() <= 1e-9 * expected.norm());
+    }
+
+    // A = U diag(σ) Vᵀ built from known orthonormal factors and σ (a rank deficiency among
+    // them), tall and wide: the values come back descending and exact, the vectors
+    // orthonormal, and U diag(σ) Vᵀ rebuilds A.
+    void thinSvdOfAKnownFactorization_data() {
+        QTest::addColumn<int>("rows");
+        QTest::addColumn<int>("cols");
+        QTest::newRow("tall 9x4") << 9 << 4;
+        QTest::newRow("wide 3x7") << 3 << 7;
+        QTest::newRow("square 5x5") << 5 << 5;
+    }
+    void thinSvdOfAKnownFactorization() {
+        QFETCH(int, rows);
+        QFETCH(int, cols);
+        const Index k = std::min(rows, cols);
+        const Matrix u = Eigen::HouseholderQR<Matrix>(kwmodels::uniform(rows, rows, -1, 1, 21))
+                             .householderQ() * Matrix::Identity(rows, k);
+        const Matrix v = Eigen::HouseholderQR<Matrix>(kwmodels::uniform(cols, cols, -1, 1, 22))
+                             .householderQ() * Matrix::Identity(cols, k);
+        Vector sigma = Vector::LinSpaced(k, 5.0, 1.0);
+        sigma(k - 1) = 0.0; // exactly rank-deficient
+        const Matrix a = u * sigma.asDiagonal() * v.transpose();
+        blas::ThinSvd svd;
+        QVERIFY(blas::thinSvd(Matrix(a), blas::SingularVectors::Both, svd));
+        QCOMPARE(svd.values.size(), k);
+        for (Index i = 0; i < k; ++i)
+            KW_EXPECT_NEAR(svd.values(i), sigma(i), 1e-13);
+        QCOMPARE(svd.u.rows(), Index(rows));
+        QCOMPARE(svd.v.rows(), Index(cols));
+        QVERIFY((svd.u.transpose() * svd.u - Matrix::Identity(k, k)).norm() <= 1e-13);
+        QVERIFY((svd.v.transpose() * svd.v - Matrix::Identity(k, k)).norm() <= 1e-13);
+        QVERIFY((svd.u * svd.values.asDiagonal() * svd.v.transpose() - a).norm() <= 1e-13);
+
+        blas::ThinSvd left, right;
+        QVERIFY(blas::thinSvd(Matrix(a), blas::SingularVectors::Left, left));
+        QVERIFY(blas::thinSvd(Matrix(a), blas::SingularVectors::Right, right));
+        QCOMPARE(left.u.cols(), k);
+        QCOMPARE(left.v.size(), Index(0));
+        QCOMPARE(right.v.cols(), k);
+        QCOMPARE(right.u.size(), Index(0));
+        QVERIFY((left.values - svd.values).norm() <= 1e-13);
+    }
+
+    void thinSvdRefusesNonFiniteAndTakesEmpty() {
+        Matrix bad = Matrix::Ones(3, 2);
+        bad(1, 1) = std::numeric_limits<double>::quiet_NaN();
+        blas::ThinSvd svd;
+        QVERIFY(!blas::thinSvd(std::move(bad), blas::SingularVectors::Both, svd));
+        QVERIFY(blas::thinSvd(Matrix(4, 0), blas::SingularVectors::Both, svd));
+        QCOMPARE(svd.values.size(), Index(0));
+        QCOMPARE(svd.u.rows(), Index(4));
+        QCOMPARE(svd.u.cols(), Index(0));
+    }
+
+    // The QR runs on a block of a larger buffer (outer stride > rows), as N4SID's streamed
+    // triangle does: R's upper triangle satisfies RᵀR = AᵀA, and nothing outside the block
+    // changes.
+    void householderInPlaceOnAStridedBlock() {
+        const Index rows = 12, cols = 5;
+        Matrix buffer = Matrix::Constant(rows + 3, cols + 1, 7.0);
+        const Matrix a = kwmodels::uniform(rows, cols, -1, 1, 23);
+        buffer.topLeftCorner(rows, cols) = a;
+        QVERIFY(blas::householderInPlace(buffer.topLeftCorner(rows, cols)));
+        const Matrix r = buffer.topLeftCorner(cols, cols).triangularView<Eigen::Upper>();
+        QVERIFY((r.transpose() * r - a.transpose() * a).norm() <= 1e-12 * a.squaredNorm());
+        QVERIFY((buffer.bottomRows(3).array() == 7.0).all());
+        QVERIFY((buffer.rightCols(1).array() == 7.0).all());
     }
 
     void choleskySolvesAPositiveDefiniteSystem() {

@@ -58,6 +58,29 @@ using SpectralWeights = std::function<Vector(const Vector& ascendingEigenvalues)
 /// definite; `a` is consumed.
 [[nodiscard]] bool choleskySolve(Matrix&& a, Matrix& b);
 
+/// Which singular vectors thinSvd computes.
+enum class SingularVectors { None, Left, Right, Both };
+
+/// A = U diag(values) Vᵀ, thin: k = min(rows, cols) values (descending), U rows x k, V cols x k
+/// (empty when not asked for).
+struct ThinSvd {
+    Vector values;
+    Matrix u;
+    Matrix v;
+};
+
+/// The thin SVD of `a` (LAPACK DGESVD: Householder bidiagonalization, then implicit-shift QR —
+/// the robust one on exactly rank-deficient data, where Eigen 3.4.0's BDCSVD returned NaN);
+/// `a` is consumed. False when `a` holds a non-finite value or the QR iteration did not
+/// converge. Kept out of Eigen's templates on purpose: every file that instantiated Eigen's
+/// SVDs paid for them again at compile time (docs/sanitizers-and-fuzzing.md has the numbers).
+[[nodiscard]] bool thinSvd(Matrix&& a, SingularVectors which, ThinSvd& out);
+
+/// Householder QR of `a` in place (LAPACK DGEQRF): R in the upper triangle of its first
+/// min(rows, cols) rows; what lies below the diagonal is LAPACK's reflectors, to be discarded
+/// by the caller. False when LAPACK reports failure.
+[[nodiscard]] bool householderInPlace(Eigen::Ref<Matrix> a);
+
 /// The BLAS library's own description (OpenBLAS: version, build options and the CPU kernel
 /// it dispatched to), for provenance and for keying measurements of its speed.
 [[nodiscard]] std::string libraryInfo();

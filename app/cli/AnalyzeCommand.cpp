@@ -186,12 +186,7 @@ int runAnalyzeCommand(const QStringList& arguments) {
     request.horizon = intOption(parser, QStringLiteral("horizon"), 50, 1, 100000);
     const auto registry = makeRegistry(parser);
 
-    koopman::SavedModel saved;
-    try {
-        saved = koopman::loadSavedModelFile(modelPath.toStdString(), registry->lookup());
-    } catch (const koopman::InputError& e) {
-        throw CliError(e.what());
-    }
+    koopman::SavedModel saved = loadModelArgument(modelPath, *registry);
     koopman::AnalysisSubject subject;
     subject.model = saved.model.get();
     subject.scaling = &saved.scaling;

@@ -82,6 +82,14 @@ QStringList pluginDirsOf(const QStringList& arguments) {
     return dirs;
 }
 
+koopman::SavedModel loadModelArgument(const QString& path, const kw::PluginRegistry& registry) {
+    try {
+        return koopman::loadSavedModelFile(path.toStdString(), registry.lookup());
+    } catch (const koopman::InputError& e) {
+        throw CliError(e.what());
+    }
+}
+
 koopman::Session loadSessionArgument(const QString& path, const QCommandLineParser& parser) {
     koopman::CsvColumns columns;
     auto split = [](const QString& s) {

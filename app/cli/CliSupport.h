@@ -3,6 +3,7 @@
 /// @brief What every koopman-cli command shares: argument parsing that fails with one line,
 /// session loading, the plugin registry, JSON output.
 #include "koopman/data/Session.h"
+#include "koopman/evaluation/SavedModel.h"
 #include "registry/PluginRegistry.h"
 
 #include <QCommandLineParser>
@@ -45,6 +46,11 @@ void parseOrThrow(QCommandLineParser& parser, const QStringList& arguments,
 /// becomes a CliError with the same one-line message. Warnings go to stderr.
 [[nodiscard]] koopman::Session loadSessionArgument(const QString& path,
                                                    const QCommandLineParser& parser);
+
+/// Loads the saved model MODEL.json through the registry's plugins; an InputError becomes a
+/// CliError with the same one-line message.
+[[nodiscard]] koopman::SavedModel loadModelArgument(const QString& path,
+                                                    const kw::PluginRegistry& registry);
 
 /// Integer / double / byte-size option with range checks; a bad value → CliError naming it.
 [[nodiscard]] int intOption(const QCommandLineParser& parser, const QString& name, int fallback,

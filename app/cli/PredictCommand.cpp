@@ -139,12 +139,7 @@ int runPredictCommand(const QStringList& arguments) {
     const QString sessionPath = parser.positionalArguments().at(2);
     const auto registry = makeRegistry(parser);
 
-    koopman::SavedModel saved;
-    try {
-        saved = koopman::loadSavedModelFile(modelPath.toStdString(), registry->lookup());
-    } catch (const koopman::InputError& e) {
-        throw CliError(e.what());
-    }
+    koopman::SavedModel saved = loadModelArgument(modelPath, *registry);
     const koopman::Session session = loadSessionArgument(sessionPath, parser);
     try {
         koopman::checkChannels(saved, session);

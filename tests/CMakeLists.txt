@@ -6,6 +6,12 @@
 set(KW_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 get_filename_component(KW_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
 set(KW_TEST_PLUGIN_DIR "${CMAKE_BINARY_DIR}/test-plugins")
+# Sanitized builds (the debug-asan preset) run 2–5x slower: their timeouts scale with it, so a
+# timeout there still means a hang, not a slow instrumented loop.
+set(KW_TEST_TIMEOUT_SCALE 1)
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+    set(KW_TEST_TIMEOUT_SCALE 4)
+endif()
 
 # kw_add_test(<name> SOURCES <files...> LIBS <libs...> [LABELS <labels...>] [TIMEOUT <s>])
 function(kw_add_test name)
@@ -23,6 +29,7 @@ function(kw_add_test name)
     if(NOT ARG_TIMEOUT)
         set(ARG_TIMEOUT 300)
     endif()
+    math(EXPR ARG_TIMEOUT "${ARG_TIMEOUT} * ${KW_TEST_TIMEOUT_SCALE}")
     set_tests_properties(${name} PROPERTIES
         ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
         TIMEOUT ${ARG_TIMEOUT}

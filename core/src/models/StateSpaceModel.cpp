@@ -1,14 +1,14 @@
 #include "koopman/models/StateSpaceModel.h"
 
 #include "koopman/Error.h"
-#include "koopman/models/Blas.h"
 #include "koopman/models/MatrixJson.h"
 #include "koopman/models/N4sid.h"
+
+#include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
-#include <utility>
 
 namespace koopman {
 
@@ -29,18 +29,14 @@ Matrix observabilityPinv(const LtiSystem& sys, Index len) {
     }
     if (nx == 0 || !obs.allFinite())
         return Matrix::Zero(nx, len * n);
-    // LAPACK's SVD (blas::thinSvd), as N4SID's: no Eigen decomposition instantiated here.
-    blas::ThinSvd svd;
-    if (!blas::thinSvd(std::move(obs), blas::SingularVectors::Both, svd))
-        throw NumericalError("ssm: the SVD of the " + std::to_string(len * n) + " x " +
-                             std::to_string(nx) + " observability matrix did not converge");
-    const Vector& sigma = svd.values;
+    const Eigen::BDCSVD<Matrix> svd(obs, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const Vector& sigma = svd.singularValues();
     Vector inverse = Vector::Zero(sigma.size());
     if (sigma.size() > 0 && sigma(0) > 0.0)
         for (Index i = 0; i < sigma.size(); ++i)
             if (sigma(i) > kRelativeRank * sigma(0))
                 inverse(i) = 1.0 / sigma(i);
-    return svd.v * inverse.asDiagonal() * svd.u.transpose();
+    return svd.matrixV() * inverse.asDiagonal() * svd.matrixU().transpose();
 }
 
 /// @brief One step of the system without allocating: the free run and the h-step windows

@@ -29,6 +29,9 @@
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QtTest>
+#include <qcustomplot.h>
+
+#include <cmath>
 
 namespace {
 
@@ -134,6 +137,36 @@ private slots:
                                     .arg(header->sectionSizeHint(c))));
         QCOMPARE(table->horizontalScrollBar()->maximum(), 0);
         QVERIFY(!visibleRect(table).isEmpty());
+    }
+
+    void theRawPlotIsReadable() {
+        // Under Xvfb the Session dock's raw plot was cramped: tick labels ran into each other
+        // and the legend was cut at the dock's edge.
+        QCustomPlot* plot = window_->sessionPanel()->rawPlot();
+        plot->replot();
+        QVERIFY(plot->height() >= kw::SessionPanel::kRawPlotMinimumHeight);
+        QCOMPARE(plot->axisRectCount(), 2);
+        for (int r = 0; r < plot->axisRectCount(); ++r)
+            for (QCPAxis* axis : {plot->axisRect(r)->axis(QCPAxis::atBottom), plot->axisRect(r)->axis(QCPAxis::atLeft)}) {
+                const QFontMetrics metrics(axis->tickLabelFont());
+                const QVector<double> ticks = axis->tickVector();
+                const QVector<QString> labels = axis->tickVectorLabels();
+                QVERIFY(ticks.size() >= 2);
+                QVERIFY(ticks.size() <= kw::SessionPanel::kRawPlotTicks + 2);
+                for (int i = 1; i < ticks.size(); ++i) {
+                    const double gap = std::abs(axis->coordToPixel(ticks[i]) - axis->coordToPixel(ticks[i - 1]));
+                    const double need = axis->orientation() == Qt::Horizontal
+                                            ? (metrics.horizontalAdvance(labels[i]) + metrics.horizontalAdvance(labels[i - 1])) / 2.0
+                                            : metrics.height();
+                    QVERIFY2(gap > need, qPrintable(QStringLiteral("panel %1: '%2' and '%3' %4 px apart, need %5")
+                                                        .arg(r).arg(labels[i - 1], labels[i]).arg(gap).arg(need)));
+                }
+            }
+        QVERIFY(plot->legend->visible());
+        QVERIFY2(plot->legend->outerRect().width() >= plot->legend->minimumOuterSizeHint().width(),
+                 qPrintable(QStringLiteral("legend %1 px of %2").arg(plot->legend->outerRect().width())
+                                .arg(plot->legend->minimumOuterSizeHint().width())));
+        QVERIFY(plot->rect().contains(plot->legend->outerRect()));
     }
 
     void aLongMessageKeepsTheWindowSize() {

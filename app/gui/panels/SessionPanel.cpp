@@ -68,8 +68,9 @@ SessionPanel::SessionPanel(QWidget* parent)
     role_->setObjectName(QStringLiteral("roleCombo"));
     split_->setObjectName(QStringLiteral("splitSpin"));
     split_->setRange(1, 1);
-    // Readable: a title and two axes need this much (the dock scrolls on a short screen).
-    plot_->setMinimumHeight(200);
+    // Readable: a title, the legend and two axes need this much (the dock scrolls on a short
+    // screen); under Xvfb at 200 px the tick labels of the two panels overlapped.
+    plot_->setMinimumHeight(kRawPlotMinimumHeight);
 
     auto* openFolder = new QPushButton(tr("Session…"), this);
     auto* openCsv = new QPushButton(tr("CSV…"), this);
@@ -244,6 +245,9 @@ void SessionPanel::showRun(int row) {
 
     // Raw data: inputs on the upper panel, outputs on the lower one, original units.
     const auto rects = resetPlot(plot_, QString::fromStdString(run.name), 2);
+    // Three legend entries a row fit the dock (six a row were cut off at its edge); set
+    // before the entries, as a grid wraps only what is added after.
+    plot_->legend->setWrap(3);
     const QVector<double> t(run.t.data(), run.t.data() + run.t.size());
     auto addSeries = [&](QCPAxisRect* rect, const koopman::Matrix& m,
                          const koopman::ChannelList& channels, const QString& axis) {
@@ -255,12 +259,16 @@ void SessionPanel::showRun(int row) {
             graph->setPen(QPen(seriesColor(c)));
         }
         rect->axis(QCPAxis::atLeft)->setLabel(axis);
-        rect->axis(QCPAxis::atBottom)->setLabel(tr("time (s)"));
         rect->axis(QCPAxis::atBottom)->rescale();
         rect->axis(QCPAxis::atLeft)->rescale();
+        // A dock is narrow: few ticks, so "10000" and "12000" never run into each other.
+        for (QCPAxis* a : {rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft)})
+            a->ticker()->setTickCount(kRawPlotTicks);
     };
     addSeries(rects[0], run.u, session_->inputs, tr("inputs"));
     addSeries(rects[1], run.y, session_->outputs, tr("outputs"));
+    // One time label, under the lower panel.
+    rects[1]->axis(QCPAxis::atBottom)->setLabel(tr("time (s)"));
     plot_->replot();
 }
 

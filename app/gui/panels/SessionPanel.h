@@ -22,6 +22,14 @@ class SessionPanel : public QWidget {
 public:
     explicit SessionPanel(QWidget* parent = nullptr);
 
+    /// The raw plot's least height: a title, a legend row and two panels of readable ticks
+    /// (the dock scrolls on a short screen rather than squash them).
+    static constexpr int kRawPlotMinimumHeight = 360;
+    /// Ticks per axis of the raw plot: few enough that a narrow dock's labels never overlap.
+    static constexpr int kRawPlotTicks = 4;
+    /// The raw data of the run shown: inputs above, outputs below.
+    [[nodiscard]] QCustomPlot* rawPlot() const { return plot_; }
+
     [[nodiscard]] bool hasSession() const { return bool(session_); }
     [[nodiscard]] const koopman::Session& session() const { return *session_; }
     /// The open session, shared immutably with jobs and plots (null before any): an edit of

@@ -13,6 +13,8 @@
 #include <QImage>
 #include <QLabel>
 #include <QTemporaryDir>
+#include <QSettings>
+#include <QStandardPaths>
 #include <QtTest>
 #include <qcustomplot.h>
 
@@ -149,6 +151,27 @@ private slots:
         QCOMPARE(image.height(), 1250);
         QVERIFY(std::abs(image.dotsPerMeterX() - 300.0 / 0.0254) < 2.0);
         QVERIFY(!kw::exportPlot(&plot, dir.filePath("p.png"), 600, 400, 5000).isEmpty());
+    }
+
+    void theChosenDpiIsRemembered() {
+        QStandardPaths::setTestModeEnabled(true);
+        QSettings().remove(QStringLiteral("export/pngDpi"));
+        QCOMPARE(kw::rememberedPngDpi(), 300); // before any choice: print resolution
+        kw::rememberPngDpi(150);
+        QCOMPARE(kw::rememberedPngDpi(), 150);
+        kw::rememberPngDpi(5000); // out of range: the bound, never an unusable value
+        QCOMPARE(kw::rememberedPngDpi(), 1200);
+        kw::rememberPngDpi(150);
+        QTemporaryDir dir;
+        QCustomPlot plot;
+        plot.resize(480, 320);
+        kw::fillTracePlot(&plot, divergingTraces());
+        const QString file = dir.filePath("plot.png");
+        QCOMPARE(kw::exportPlot(&plot, file, 480, 320, kw::rememberedPngDpi()), QString());
+        const QImage image(file);
+        QCOMPARE(image.width(), 750); // 480 · 150 / 96
+        QCOMPARE(image.height(), 500);
+        QVERIFY(std::abs(image.dotsPerMeterX() - 150.0 / 0.0254) < 2.0);
     }
 };
 

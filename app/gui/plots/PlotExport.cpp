@@ -1,13 +1,29 @@
 #include "gui/plots/PlotExport.h"
 
 #include <QFileInfo>
+#include <QSettings>
 #include <QSvgGenerator>
 #include <qcustomplot.h>
 
+#include <algorithm>
+
 namespace kw {
 
+namespace {
+constexpr int kMinDpi = 36;
+constexpr int kMaxDpi = 1200;
+const char* kDpiKey = "export/pngDpi";
+} // namespace
+
+int rememberedPngDpi() {
+    const int dpi = QSettings().value(QLatin1String(kDpiKey), 300).toInt();
+    return dpi < kMinDpi || dpi > kMaxDpi ? 300 : dpi;
+}
+
+void rememberPngDpi(int dpi) { QSettings().setValue(QLatin1String(kDpiKey), std::clamp(dpi, kMinDpi, kMaxDpi)); }
+
 QString exportPlot(QCustomPlot* plot, const QString& path, int width, int height, int dpi) {
-    if (dpi < 36 || dpi > 1200)
+    if (dpi < kMinDpi || dpi > kMaxDpi)
         return QObject::tr("%1: a resolution of %2 dpi is outside 36 … 1200").arg(path).arg(dpi);
     const QString suffix = QFileInfo(path).suffix().toLower();
     bool ok = false;

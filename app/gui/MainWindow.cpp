@@ -1,9 +1,12 @@
 #include "gui/MainWindow.h"
 
+#include "gui/CellSelection.h"
 #include "gui/DialogFolders.h"
+#include "gui/ReproducePaperJob.h"
 #include "gui/ResultsExport.h"
 #include "gui/Screenshots.h"
 #include "gui/SweepFeedback.h"
+#include "gui/ViewMenu.h"
 #include "gui/Workspace.h"
 #include "gui/panels/AnalysisPanel.h"
 #include "gui/panels/ElidedLabel.h"
@@ -26,9 +29,11 @@
 #include <QAction>
 #include <QCloseEvent>
 #include <QApplication>
+#include <QDesktopServices>
 #include <QDir>
 #include <QDockWidget>
 #include <QFileDialog>
+#include <QInputDialog>
 #include <QLabel>
 #include <QMenuBar>
 #include <QProgressBar>
@@ -39,6 +44,7 @@
 #include <QSettings>
 #include <QStatusBar>
 #include <QTabWidget>
+#include <QUrl>
 #include <qcustomplot.h>
 
 #include <algorithm>
@@ -51,7 +57,8 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
       setup_(new ModelSetupPanel(registry, this)), results_(new ResultsPanel(this)),
       plots_(new PlotsPanel(this)), analysis_(new AnalysisPanel(this)), log_(new LogPanel(this)), runner_(new JobRunner(registry, 0, this)),
       progress_(new QProgressBar(this)), cancel_(new QPushButton(tr("Cancel"), this)),
-      status_(new ElidedLabel(1, this)), sweepFeedback_(new SweepFeedback(this)) {
+      status_(new ElidedLabel(1, this)), sweepFeedback_(new SweepFeedback(this)),
+      reproduce_(new ReproducePaperJob(registry, this)) {
     setWindowTitle(tr("Koopman Workbench"));
     setCentralWidget(plots_);
     // The analysis of the selected model (docs/analysis.md) is one more tab of the plots.
@@ -131,6 +138,7 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
     statusBar()->addPermanentWidget(progress_);
     statusBar()->addPermanentWidget(cancel_);
     createMenus();
+    wireReproducePaper();
     learnMachineRate();
 
     for (const PluginLoadError& e : registry_.errors())
@@ -148,16 +156,8 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
     connect(cancel_, &QPushButton::clicked, this, &MainWindow::cancelJob);
     connect(plots_, &PlotsPanel::errorOccurred, log_, &LogPanel::warning);
     connect(analysis_, &AnalysisPanel::errorOccurred, log_, &LogPanel::warning);
-    connect(results_, &ResultsPanel::selectionChanged, this, [this] {
-        // A row draws on the session it ran on, which may be one opened before this one.
-        if (const ResultEntry* e = results_->selected()) {
-            const auto session = e->session ? e->session : session_->sharedSession();
-            if (session) {
-                plots_->showEntry(*e, session);
-                analysis_->showEntry(*e, session);
-            }
-        }
-    });
+    // One selection for the table, the bar charts, the traces and the analysis.
+    new CellSelection(results_, plots_, analysis_, [this] { return session_->sharedSession(); }, this);
     connect(runner_, &JobRunner::started, this, [this](quint64, const QString& what) {
         cancel_->setEnabled(true);
         sweepTotal_ = 0;
@@ -244,7 +244,7 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
                 resultsUnsaved_ = true;
                 if (jobEpoch_ != sessionEpoch_)
                     return; // a sweep of a session closed meanwhile: rows, not figures
-                plots_->showSweep(*result);
+                plots_->showSweep(result);
                 results_->selectBestSweepCell(); // its traces are drawn off-thread
             });
     connect(runner_, &JobRunner::failed, this, [this](quint64, const QString& message) {
@@ -294,33 +294,37 @@ QString MainWindow::statusText() const { return status_->text(); }
 
 void MainWindow::createMenus() {
     QMenu* file = menuBar()->addMenu(tr("&File"));
-    file->addAction(tr("Open session folder…"), QKeySequence::Open, session_, &SessionPanel::chooseFolder);
-    file->addAction(tr("Import CSV…"), session_, &SessionPanel::chooseCsv);
-    file->addAction(tr("Import .mat…"), session_, &SessionPanel::chooseMat);
-    recentMenu_ = file->addMenu(tr("Recent"));
+    file->addAction(tr("&Open session folder…"), QKeySequence::Open, session_, &SessionPanel::chooseFolder);
+    file->addAction(tr("Import &CSV…"), QKeySequence(tr("Ctrl+I")), session_, &SessionPanel::chooseCsv);
+    file->addAction(tr("Import .&mat…"), QKeySequence(tr("Ctrl+Shift+I")), session_, &SessionPanel::chooseMat);
+    recentMenu_ = file->addMenu(tr("&Recent"));
     refreshRecent();
     file->addSeparator();
-    file->addAction(tr("Open workspace…"), QKeySequence(tr("Ctrl+Shift+O")), this,
+    file->addAction(tr("Open &workspace…"), QKeySequence(tr("Ctrl+Shift+O")), this,
                     &MainWindow::chooseWorkspace);
-    file->addAction(tr("Save workspace as…"), QKeySequence::SaveAs, this, &MainWindow::saveWorkspaceAs);
+    file->addAction(tr("Save workspace &as…"), QKeySequence(tr("Ctrl+Shift+S")), this, &MainWindow::saveWorkspaceAs);
     file->addSeparator();
-    file->addAction(tr("Quit"), QKeySequence::Quit, this, &QWidget::close);
+    file->addAction(tr("&Quit"), QKeySequence(tr("Ctrl+Q")), this, &QWidget::close);
     QMenu* run = menuBar()->addMenu(tr("&Run"));
-    QAction* fit = run->addAction(tr("Fit"), QKeySequence(Qt::Key_F5), this, &MainWindow::runFit);
+    QAction* fit = run->addAction(tr("&Fit"), QKeySequence(Qt::Key_F5), this, &MainWindow::runFit);
     // F5 does what the Fit button does: nothing while the guard would refuse the setup.
     connect(setup_, &ModelSetupPanel::refusalChanged, fit,
             [fit](bool refused) { fit->setEnabled(!refused); });
     fit->setEnabled(!setup_->wouldBeRefused());
-    QAction* sweep = run->addAction(tr("Sweep"), QKeySequence(Qt::Key_F6), this, &MainWindow::runSweep);
+    QAction* sweep = run->addAction(tr("&Sweep"), QKeySequence(Qt::Key_F6), this, &MainWindow::runSweep);
     connect(setup_, &ModelSetupPanel::sweepRefusalChanged, sweep,
             [sweep](bool refused) { sweep->setEnabled(!refused); });
     sweep->setEnabled(!setup_->sweepWouldBeRefused());
-    run->addAction(tr("Cancel"), QKeySequence(tr("Ctrl+.")), this, &MainWindow::cancelJob);
+    run->addAction(tr("&Cancel"), QKeySequence(tr("Ctrl+.")), this, &MainWindow::cancelJob);
+    run->addSeparator();
+    run->addAction(tr("&Reproduce the paper…"), QKeySequence(tr("Ctrl+Shift+R")), this,
+                   &MainWindow::chooseReproduceFolder);
     QMenu* exp = menuBar()->addMenu(tr("&Export"));
-    exp->addAction(tr("Current plot (PNG, PDF, SVG)…"), QKeySequence(tr("Ctrl+E")), this, &MainWindow::exportCurrentPlot);
-    exp->addAction(tr("Results table (CSV, Markdown, LaTeX, JSON)…"), this, &MainWindow::exportResults);
-    exp->addAction(tr("Selected model (MODEL.json)…"), this, &MainWindow::exportModel);
-    exp->addAction(tr("Everything (report folder)…"), QKeySequence(tr("Ctrl+Shift+E")), this, &MainWindow::chooseExportEverything);
+    exp->addAction(tr("Current &plot (PNG, PDF, SVG)…"), QKeySequence(tr("Ctrl+E")), this, &MainWindow::exportCurrentPlot);
+    exp->addAction(tr("&Results table (CSV, Markdown, LaTeX, JSON)…"), QKeySequence(tr("Ctrl+Shift+T")), this, &MainWindow::exportResults);
+    exp->addAction(tr("Selected &model (MODEL.json)…"), QKeySequence(tr("Ctrl+Shift+M")), this, &MainWindow::exportModel);
+    exp->addAction(tr("&Everything (report folder)…"), QKeySequence(tr("Ctrl+Shift+E")), this, &MainWindow::chooseExportEverything);
+    addViewMenu(*this, plots_->tabs());
 }
 
 bool MainWindow::openPath(const QString& path) {
@@ -361,7 +365,7 @@ QString MainWindow::openWorkspace(const QString& path) {
         if (error.isEmpty() && !state.results.is_null()) {
             error = results_->setState(state.results, currentSource());
             if (error.isEmpty() && results_->lastSweep())
-                plots_->showSweep(*results_->lastSweep());
+                plots_->showSweep(results_->lastSweep());
         }
         if (error.isEmpty() && !state.plots.is_null())
             error = plots_->setState(state.plots);
@@ -393,8 +397,14 @@ void MainWindow::addRecent(const QString& path) {
 void MainWindow::refreshRecent() {
     recentMenu_->clear();
     const QStringList recent = QSettings().value(QStringLiteral("recentFiles")).toStringList();
-    for (const QString& path : recent)
-        recentMenu_->addAction(path, this, [this, path] { openPath(path); });
+    for (int i = 0; i < recent.size(); ++i) {
+        // "&1 /path": a digit as the mnemonic, a '&' in the path shown as itself.
+        const QString path = recent[i];
+        QString text = QString(path).replace(QLatin1Char('&'), QStringLiteral("&&"));
+        if (i < 9)
+            text = QStringLiteral("&%1 %2").arg(i + 1).arg(text);
+        recentMenu_->addAction(text, this, [this, path] { openPath(path); });
+    }
     recentMenu_->setEnabled(!recent.isEmpty());
 }
 
@@ -423,6 +433,13 @@ void MainWindow::onSessionOpened() {
 }
 
 bool MainWindow::refuseWhileBusy(const QString& what) {
+    if (reproduce_->isBusy()) {
+        const QString message =
+            tr("The paper's study is running: the %1 was not started. Wait for it, or cancel it (Ctrl+.) first.").arg(what);
+        log_->warning(message);
+        showStatus(message, true);
+        return true;
+    }
     if (!runner_->isBusy())
         return false;
     // Starting a job would supersede the running one and drop its work without a word.
@@ -466,6 +483,8 @@ void MainWindow::closeEvent(QCloseEvent* event) {
         pending << tr("results not saved in a workspace (%1 rows)").arg(results_->rowCount());
     if (runner_->isBusy())
         pending << tr("a %1 still running").arg(runner_->busyWith());
+    if (reproduce_->isBusy())
+        pending << tr("the paper's study still running");
 #ifdef KW_HAVE_SERIAL
     if (serial_ && serial_->isRecording())
         pending << tr("a recording in progress (it ends incomplete, the rig is sent SAFE)");
@@ -509,10 +528,65 @@ void MainWindow::closeEvent(QCloseEvent* event) {
         serial_->emergencyStop();
 #endif
     runner_->cancel();
+    reproduce_->cancel();
     event->accept();
 }
 
-void MainWindow::cancelJob() { runner_->cancel(); }
+void MainWindow::cancelJob() {
+    runner_->cancel();
+    reproduce_->cancel();
+}
+
+void MainWindow::chooseReproduceFolder() {
+    const QString folder = QFileDialog::getExistingDirectory(
+        this, tr("Reproduce the paper into (the arms' sessions and the report)"),
+        dialogFolders::startPath(dialogFolders::Kind::Export));
+    if (folder.isEmpty())
+        return;
+    dialogFolders::remember(dialogFolders::Kind::Export, folder, true);
+    reproducePaper(folder);
+}
+
+void MainWindow::reproducePaper(const QString& folder) {
+    if (refuseWhileBusy(tr("paper's study")))
+        return;
+    ReproducePaperRequest request = ReproducePaperRequest::paper(folder);
+    cancel_->setEnabled(true);
+    progress_->setRange(0, kProgressSteps);
+    progress_->setValue(0);
+    showStatus(tr("Reproducing the paper into %1…").arg(folder));
+    log_->info(status_->text());
+    reproduce_->start(std::move(request));
+}
+
+void MainWindow::wireReproducePaper() {
+    connect(reproduce_, &ReproducePaperJob::progress, this, [this](const QString& text, double fraction) {
+        progress_->setValue(int(std::lround(kProgressSteps * fraction)));
+        showStatus(tr("Reproducing the paper: %1").arg(text));
+    });
+    connect(reproduce_, &ReproducePaperJob::finished, this, [this](const QString& index) {
+        cancel_->setEnabled(false);
+        progress_->setValue(kProgressSteps);
+        showStatus(tr("Paper reproduced: the report is in %1").arg(index));
+        log_->info(status_->text());
+        if (openReport_)
+            openReport_(index);
+        else
+            QDesktopServices::openUrl(QUrl::fromLocalFile(QFileInfo(index).absolutePath()));
+        emit jobFinished();
+    });
+    connect(reproduce_, &ReproducePaperJob::failed, this, [this](const QString& message) {
+        cancel_->setEnabled(false);
+        showError(tr("Reproducing the paper failed: %1").arg(message));
+        emit jobFinished();
+    });
+    connect(reproduce_, &ReproducePaperJob::cancelled, this, [this] {
+        cancel_->setEnabled(false);
+        showStatus(tr("Reproducing the paper cancelled; the report was not written"));
+        log_->info(status_->text());
+        emit jobFinished();
+    });
+}
 
 void MainWindow::learnMachineRate() {
     // The cache file (or KOOPMAN_FLOPS_RATE) answers at once; otherwise the quarter-second
@@ -553,16 +627,28 @@ void MainWindow::exportCurrentPlot() {
     QCustomPlot* plot = plots_->tabs()->currentWidget() == analysis_
                             ? analysis_->currentPlot()
                             : plots.value(plots_->tabs()->currentIndex(), plots.first());
-    const QString print = tr("PNG at 300 dpi, for print (*.png)");
+    // The resolution chosen last is offered first; "another resolution" asks for one and
+    // remembers it (docs/user-guide.md, Exports).
+    const int remembered = rememberedPngDpi();
+    const QString print = tr("PNG at %1 dpi (*.png)").arg(remembered);
+    const QString other = tr("PNG at another resolution… (*.png)");
+    const QString screen = tr("PNG at screen resolution (*.png)");
     QString filter = print;
     const QString path = QFileDialog::getSaveFileName(
         this, tr("Export plot"), dialogFolders::startPath(dialogFolders::Kind::Export, QStringLiteral("plot.png")),
-        print + tr(";;PNG at screen resolution (*.png);;PDF (*.pdf);;SVG (*.svg)"), &filter);
+        QStringList{print, other, screen, tr("PDF (*.pdf)"), tr("SVG (*.svg)")}.join(QStringLiteral(";;")), &filter);
     if (path.isEmpty())
         return;
     dialogFolders::remember(dialogFolders::Kind::Export, path);
-    const QString error =
-        exportPlot(plot, path, plot->width(), plot->height(), filter == print ? 300 : kScreenDpi);
+    int dpi = filter == screen ? kScreenDpi : remembered;
+    if (filter == other) {
+        bool ok = false;
+        dpi = QInputDialog::getInt(this, tr("Export plot"), tr("Resolution (dots per inch):"), remembered, 36, 1200, 50, &ok);
+        if (!ok)
+            return;
+        rememberPngDpi(dpi);
+    }
+    const QString error = exportPlot(plot, path, plot->width(), plot->height(), dpi);
     error.isEmpty() ? log_->info(tr("plot written to %1").arg(path)) : showError(error);
 }
 

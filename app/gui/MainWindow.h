@@ -20,6 +20,7 @@ class LogPanel;
 class ModelSetupPanel;
 class PlotsPanel;
 class PluginRegistry;
+class ReproducePaperJob;
 class SerialPanel;
 class SessionPanel;
 class SweepFeedback;
@@ -57,6 +58,10 @@ public:
         std::function<QMessageBox::StandardButton(const QString& question, QMessageBox::StandardButtons buttons)>;
     /// Replaces the quit question's message box (tests answer it; null: the message box).
     void setClosePrompt(ClosePrompt prompt) { closePrompt_ = std::move(prompt); }
+    /// Replaces what opens the finished paper report (tests; null: QDesktopServices opens
+    /// the report folder).
+    void setReportOpener(std::function<void(const QString& indexFile)> open) { openReport_ = std::move(open); }
+    [[nodiscard]] ReproducePaperJob* reproducePaperJob() const { return reproduce_; }
     /// Replaces the "Save workspace" file dialog the quit question's Save opens (tests).
     void setWorkspacePathPrompt(std::function<QString()> prompt) { workspacePathPrompt_ = std::move(prompt); }
 
@@ -65,6 +70,9 @@ public slots:
     void runFit();
     void runSweep();
     void cancelJob();
+    /// Run → Reproduce the paper: the virtual arms simulated and swept into `folder`, the
+    /// report written to `folder`/report and opened (ReproducePaperJob).
+    void reproducePaper(const QString& folder);
     /// Writes the same report folder as `koopman-cli sweep --report`; returns "" or an error.
     QString exportEverything(const QString& folder);
     /// Saves a PNG of each panel into `folder` (for docs/user-guide.md); returns "" or an error.
@@ -101,6 +109,8 @@ private:
     void chooseExportEverything();
     void saveWorkspaceAs();
     void chooseWorkspace();
+    void chooseReproduceFolder();
+    void wireReproducePaper();
     void learnMachineRate();
 
     PluginRegistry& registry_;
@@ -125,6 +135,8 @@ private:
     bool resultsUnsaved_ = false;
     ClosePrompt closePrompt_;
     std::function<QString()> workspacePathPrompt_;
+    ReproducePaperJob* reproduce_;
+    std::function<void(const QString&)> openReport_;
     JobSlot rateJob_; ///< measures the host's fit rate once, off the GUI thread
 };
 

@@ -23,6 +23,17 @@ QColor barColor(std::size_t i) {
     return colors[i % 8];
 }
 
+// The grouped layout: model m's group is centred on m + 1, its bars share kGroupWidth.
+constexpr double kGroupWidth = 0.8;
+
+double barWidthFor(std::size_t bases) {
+    return bases == 0 ? kGroupWidth : kGroupWidth / double(bases);
+}
+
+double barKey(std::size_t model, std::size_t basis, std::size_t bases) {
+    return double(model + 1) - kGroupWidth / 2 + barWidthFor(bases) * (double(basis) + 0.5);
+}
+
 const koopman::PartSetScore& scoreOf(const koopman::SweepCell& c, bool prediction) {
     return prediction ? c.outcome.test : c.outcome.train;
 }
@@ -43,8 +54,7 @@ void fillNrmseBarChart(QCustomPlot* plot, const koopman::SweepResult& result, in
 
     const auto models = koopmanModels(result);
     const auto& bases = result.request.bases;
-    const double groupWidth = 0.8;
-    const double barWidth = bases.empty() ? groupWidth : groupWidth / double(bases.size());
+    const double barWidth = barWidthFor(bases.size());
     double top = 0.0;
     double bottom = std::numeric_limits<double>::infinity(); // smallest positive NRMSE
     std::vector<QCPBars*> allBars;
@@ -59,7 +69,7 @@ void fillNrmseBarChart(QCustomPlot* plot, const koopman::SweepResult& result, in
         bars->setBrush(barColor(b));
         allBars.push_back(bars);
         for (std::size_t m = 0; m < models.size(); ++m) {
-            const double key = double(m + 1) - groupWidth / 2 + barWidth * (double(b) + 0.5);
+            const double key = barKey(m, b, bases.size());
             const koopman::SweepCell* cell = result.bestOf(bases[b], models[m], delays);
             if (!cell) {
                 marks.push_back({key, "no degree validated"});
@@ -156,6 +166,31 @@ void fillNrmseBarChart(QCustomPlot* plot, const koopman::SweepResult& result, in
                                                                  scoreOf(*ssm, prediction),
                                                                  ssm->outcome.status))));
     }
+}
+
+std::optional<NrmseBarPlace> nrmseBarPlace(const koopman::SweepResult& result,
+                                           const koopman::SweepCell& cell) {
+    if (cell.baseline || result.bestOf(cell.basis, cell.model, cell.delays) != &cell)
+        return std::nullopt;
+    const auto models = koopmanModels(result);
+    const auto& bases = result.request.bases;
+    const auto m = std::find(models.begin(), models.end(), cell.model);
+    const auto b = std::find(bases.begin(), bases.end(), cell.basis);
+    if (m == models.end() || b == bases.end())
+        return std::nullopt;
+    return NrmseBarPlace{barKey(std::size_t(m - models.begin()), std::size_t(b - bases.begin()), bases.size()),
+                         barWidthFor(bases.size())};
+}
+
+const koopman::SweepCell* nrmseBarCellAt(const koopman::SweepResult& result, int delays, double key) {
+    const auto models = koopmanModels(result);
+    const auto& bases = result.request.bases;
+    const double width = barWidthFor(bases.size());
+    for (std::size_t m = 0; m < models.size(); ++m)
+        for (std::size_t b = 0; b < bases.size(); ++b)
+            if (std::abs(key - barKey(m, b, bases.size())) <= width / 2)
+                return result.bestOf(bases[b], models[m], delays);
+    return nullptr;
 }
 
 } // namespace kw

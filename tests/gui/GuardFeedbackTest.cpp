@@ -33,7 +33,7 @@ QAction* runAction(const kw::MainWindow& window, const QString& text) {
     for (QAction* menu : window.menuBar()->actions())
         if (menu->menu())
             for (QAction* a : menu->menu()->actions())
-                if (a->text() == text)
+                if (QString(a->text()).remove(QLatin1Char('&')) == text) // "&Fit": its mnemonic
                     return a;
     return nullptr;
 }

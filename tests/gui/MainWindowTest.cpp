@@ -19,6 +19,7 @@
 #include <QDir>
 #include <QDockWidget>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QStandardItemModel>
@@ -293,8 +294,9 @@ private slots:
         const QString opened = QFileInfo(pendulum()).absoluteFilePath();
         QCOMPARE(QSettings().value(QStringLiteral("recentFiles")).toStringList().value(0), opened);
         QStringList menuEntries;
+        // "&1 /path": the entry's number is its mnemonic, a '&' of the path is doubled.
         for (const QAction* a : window_->findChildren<QAction*>())
-            menuEntries << a->text();
+            menuEntries << a->text().remove(QRegularExpression(QStringLiteral("^&\\d "))).replace(QStringLiteral("&&"), QStringLiteral("&"));
         QVERIFY(menuEntries.contains(opened));
         QSize saved;
         {
@@ -371,7 +373,7 @@ private slots:
         QMap<QString, QString> byKey;
         for (const QAction* a : window_->findChildren<QAction*>())
             if (!a->shortcut().isEmpty())
-                byKey[a->shortcut().toString()] = a->text();
+                byKey[a->shortcut().toString()] = QString(a->text()).remove(QLatin1Char('&')); // the mnemonic
         QCOMPARE(byKey.value("F5"), QStringLiteral("Fit"));
         QCOMPARE(byKey.value("F6"), QStringLiteral("Sweep"));
         QCOMPARE(byKey.value("Ctrl+."), QStringLiteral("Cancel"));

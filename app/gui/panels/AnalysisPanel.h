@@ -37,6 +37,8 @@ public:
     [[nodiscard]] const koopman::ModelAnalysis* current() const {
         return current_ ? &*current_ : nullptr;
     }
+    /// The fit whose model is analysed (or waits to be, the tab hidden); null when none.
+    [[nodiscard]] const koopman::FitOutcome* subject() const { return outcome_.get(); }
     [[nodiscard]] bool pending() const { return job_.isBusy() || dirty_; }
     [[nodiscard]] int shownCount() const { return shown_; }
     [[nodiscard]] QList<QCustomPlot*> plots() const;

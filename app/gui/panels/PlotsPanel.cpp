@@ -1,53 +1,49 @@
 #include "gui/panels/PlotsPanel.h"
 
-#include "gui/panels/ElidedLabel.h"
+#include "gui/panels/TraceView.h"
 #include "gui/plots/DegreePlot.h"
-#include "gui/plots/PlotStyle.h"
+#include "gui/plots/TraceFigure.h"
 #include "report/FigureSupport.h"
 #include "report/NrmseBarChart.h"
 
-#include <QCheckBox>
-#include <QComboBox>
-#include <QHBoxLayout>
-#include <QLabel>
 #include <QTabWidget>
 #include <QVBoxLayout>
 #include <qcustomplot.h>
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 
 namespace kw {
 
+namespace {
+
+/// The entry as a sweep cell: the sweep's own cell (shared with the sweep result), or one
+/// made for a single fit. Shared with the worker, like the session.
+std::shared_ptr<const koopman::SweepCell> cellOf(const ResultEntry& entry) {
+    if (entry.cell && entry.sweep)
+        return std::shared_ptr<const koopman::SweepCell>(entry.sweep, entry.cell); // no copy
+    auto cell = std::make_shared<koopman::SweepCell>();
+    cell->basis = entry.outcome->config.basis;
+    cell->model = entry.outcome->config.model;
+    cell->degree = entry.outcome->config.degree();
+    cell->delays = entry.outcome->config.delays;
+    cell->baseline = entry.outcome->config.basis.empty();
+    cell->outcome = *entry.outcome;
+    return cell;
+}
+
+const char* kHighlight = "selectedBar";
+
+} // namespace
+
 PlotsPanel::PlotsPanel(QWidget* parent)
-    : QWidget(parent), tabs_(new QTabWidget(this)), traces_(new QCustomPlot(this)),
+    : QWidget(parent), tabs_(new QTabWidget(this)), traceView_(new TraceView(this)),
       modelingBars_(new QCustomPlot(this)), predictionBars_(new QCustomPlot(this)),
-      degree_(new QCustomPlot(this)), role_(new QComboBox(this)),
-      residual_(new QCheckBox(tr("Residual (measured − model)"), this)), cursor_(new ElidedLabel(2, this)),
-      traceJob_(this) {
-    traces_->setObjectName(QStringLiteral("tracePlot"));
+      degree_(new QCustomPlot(this)) {
     modelingBars_->setObjectName(QStringLiteral("modelingBars"));
     predictionBars_->setObjectName(QStringLiteral("predictionBars"));
     degree_->setObjectName(QStringLiteral("degreePlot"));
-    role_->setObjectName(QStringLiteral("traceRoleCombo"));
-    residual_->setObjectName(QStringLiteral("residualCheck"));
-    cursor_->setObjectName(QStringLiteral("cursorReadout"));
-    role_->addItem(tr("Prediction (test parts)"), int(koopman::PartRole::Test));
-    role_->addItem(tr("Modeling (training parts)"), int(koopman::PartRole::Train));
-    cursor_->setText(tr("Move the mouse over the traces for a read-out; drag to pan, wheel to zoom, "
-                        "click a legend entry to hide its line."));
-    auto* traceTab = new QWidget(this);
-    auto* traceLayout = new QVBoxLayout(traceTab);
-    auto* controls = new QHBoxLayout;
-    controls->addWidget(new QLabel(tr("Traces on"), this));
-    controls->addWidget(role_);
-    controls->addWidget(residual_);
-    controls->addStretch(1);
-    traceLayout->addLayout(controls);
-    traceLayout->addWidget(traces_, 1);
-    traceLayout->addWidget(cursor_);
-    tabs_->addTab(traceTab, tr("Traces"));
+    tabs_->addTab(traceView_, tr("Traces"));
     tabs_->addTab(modelingBars_, tr("Modeling NRMSE"));
     tabs_->addTab(predictionBars_, tr("Prediction NRMSE"));
     tabs_->addTab(degree_, tr("NRMSE over ρ"));
@@ -56,20 +52,29 @@ PlotsPanel::PlotsPanel(QWidget* parent)
     layout->addWidget(tabs_);
     for (QCustomPlot* p : plots())
         setUpInteraction(p);
-    connect(residual_, &QCheckBox::toggled, this, [this](bool) { drawTraces(); });
-    connect(role_, &QComboBox::currentIndexChanged, this, [this](int) { startTraceJob(); });
-    connect(traces_, &QCustomPlot::mouseMove, this, [this](QMouseEvent* event) {
-        QCPAxisRect* rect = traces_->axisRectAt(event->pos());
-        if (!rect)
-            return;
-        const double t = rect->axis(QCPAxis::atBottom)->pixelToCoord(event->pos().x());
-        cursor_->setText(readoutAt(t, int(traces_->axisRects().indexOf(rect))));
-    });
+    setUpBarClicks(modelingBars_);
+    setUpBarClicks(predictionBars_);
+    connect(traceView_, &TraceView::tracesShown, this, &PlotsPanel::tracesShown);
+    connect(traceView_, &TraceView::errorOccurred, this, &PlotsPanel::errorOccurred);
 }
 
 QList<QCustomPlot*> PlotsPanel::plots() const {
-    return {traces_, modelingBars_, predictionBars_, degree_};
+    return {traceView_->plot(), modelingBars_, predictionBars_, degree_};
 }
+
+QCustomPlot* PlotsPanel::tracePlot() const { return traceView_->plot(); }
+
+bool PlotsPanel::tracesPending() const { return traceView_->pending(); }
+
+int PlotsPanel::tracesShownCount() const { return traceView_->shownCount(); }
+
+const TraceSet* PlotsPanel::currentTraces() const { return traceView_->currentTraces(); }
+
+QString PlotsPanel::readoutAt(double t, int output) const { return traceView_->readoutAt(t, output); }
+
+void PlotsPanel::setTraceRole(koopman::PartRole role) { traceView_->setTraceRole(role); }
+
+koopman::PartRole PlotsPanel::traceRole() const { return traceView_->traceRole(); }
 
 void PlotsPanel::setUpInteraction(QCustomPlot* plot) {
     plot->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom | QCP::iSelectLegend |
@@ -87,143 +92,145 @@ void PlotsPanel::setUpInteraction(QCustomPlot* plot) {
             });
 }
 
-void PlotsPanel::showEntry(const ResultEntry& entry,
-                           std::shared_ptr<const koopman::Session> session) {
-    if (!entry.outcome || !entry.outcome->model) {
+void PlotsPanel::setUpBarClicks(QCustomPlot* bars) {
+    // A click anywhere in a bar's column picks its cell, so a short bar or a "diverged" mark
+    // is as easy to hit as a tall bar; a drag (panning) picks nothing.
+    auto pressedAt = std::make_shared<QPoint>();
+    connect(bars, &QCustomPlot::mousePress, this, [pressedAt](QMouseEvent* e) { *pressedAt = e->pos(); });
+    connect(bars, &QCustomPlot::mouseRelease, this, [this, bars, pressedAt](QMouseEvent* e) {
+        if (!sweep_ || e->button() != Qt::LeftButton || (e->pos() - *pressedAt).manhattanLength() > 4)
+            return;
+        QCPAxisRect* rect = bars->axisRectAt(e->pos());
+        if (!rect)
+            return;
+        const double key = rect->axis(QCPAxis::atBottom)->pixelToCoord(e->pos().x());
+        if (const koopman::SweepCell* cell = nrmseBarCellAt(*sweep_, sweep_->request.delaysFrom, key))
+            emit barClicked(cell);
+    });
+}
+
+void PlotsPanel::showEntry(const ResultEntry& entry, std::shared_ptr<const koopman::Session> session) {
+    showEntries({&entry}, std::move(session));
+}
+
+void PlotsPanel::showEntries(const std::vector<const ResultEntry*>& entries,
+                             std::shared_ptr<const koopman::Session> fallback) {
+    TraceView::CellList cells;
+    std::shared_ptr<const koopman::Session> session;
+    QStringList left;
+    for (const ResultEntry* e : entries) {
+        if (!e || !e->outcome)
+            continue;
+        const auto own = e->session ? e->session : fallback;
+        auto cell = cellOf(*e);
+        const QString name = cellDisplayName(*cell);
+        if (!e->outcome->model || !own) {
+            left << tr("%1 kept no model").arg(name);
+            continue;
+        }
+        // Compared traces share one measured trace: a row of another session stays out.
+        if (session && own != session) {
+            left << tr("%1 ran on session %2").arg(name, e->sessionName);
+            continue;
+        }
+        session = own;
+        cells.push_back(std::move(cell));
+    }
+    if (cells.empty()) {
         // A refused or failed fit (or a row restored from a workspace) has nothing to run.
-        traceJob_.cancel();
-        cell_.reset();
-        current_.reset();
-        // A fresh, empty figure: the previous fit's title and axes must not stay over it.
-        resetPlot(traces_, entry.outcome ? tr("No traces: the fit was %1")
-                                               .arg(QString::fromLatin1(koopman::toString(entry.outcome->status)))
-                                         : QString(), 0);
-        traces_->replot();
-        cursor_->setText(entry.outcome ? tr("No traces: this fit kept no model (%1).")
-                                             .arg(QString::fromLatin1(koopman::toString(entry.outcome->status)))
-                                       : QString());
+        const ResultEntry* e = entries.empty() ? nullptr : entries.front();
+        const QString status = e && e->outcome ? QString::fromLatin1(koopman::toString(e->outcome->status)) : QString();
+        traceView_->showNothing(status.isEmpty() ? QString() : tr("No traces: the fit was %1").arg(status),
+                                status.isEmpty() ? QString() : tr("No traces: this fit kept no model (%1).").arg(status));
         return;
     }
-    if (entry.cell && entry.sweep) {
-        cell_ = std::shared_ptr<const koopman::SweepCell>(entry.sweep, entry.cell); // no copy
-    } else {
-        auto cell = std::make_shared<koopman::SweepCell>();
-        cell->basis = entry.outcome->config.basis;
-        cell->model = entry.outcome->config.model;
-        cell->degree = entry.outcome->config.degree();
-        cell->delays = entry.outcome->config.delays;
-        cell->baseline = entry.outcome->config.basis.empty();
-        cell->outcome = *entry.outcome;
-        cell_ = std::move(cell);
-    }
-    session_ = std::move(session);
-    startTraceJob();
+    const QString note = left.isEmpty() ? QString() : tr("Not compared: %1.").arg(left.join(QStringLiteral("; ")));
+    traceView_->showCells(std::move(cells), std::move(session), note);
 }
 
-void PlotsPanel::setTraceRole(koopman::PartRole role) {
-    role_->setCurrentIndex(role_->findData(int(role)));
-}
-
-koopman::PartRole PlotsPanel::traceRole() const { return koopman::PartRole(role_->currentData().toInt()); }
-
-void PlotsPanel::startTraceJob() {
-    if (!cell_ || !session_)
-        return;
-    // The free run is numerical work: simulate off the GUI thread, draw when it comes back
-    // (the slot drops it if a newer selection or toggle was made meanwhile).
-    traceJob_.start(
-        [this, cell = cell_, session = session_,
-         role = traceRole()](const JobContext&) -> JobSlot::Delivery {
-            auto traces = std::make_shared<TraceSet>(kw::computeTraces(*cell, *session, role));
-            return [this, traces]() {
-                current_ = std::move(*traces);
-                cursor_->clear(); // an earlier "No traces" message is stale now
-                drawTraces();
-                ++tracesShown_;
-                emit tracesShown();
-            };
-        },
-        [this](quint64, const QString& error) {
-            current_.reset();
-            traces_->clearGraphs();
-            traces_->clearItems();
-            traces_->replot();
-            cursor_->setText(error);
-            emit errorOccurred(error);
-        });
-}
-
-QString PlotsPanel::readoutAt(double t, int output) const {
-    if (!current_ || current_->time.isEmpty() || output < 0 || output >= int(current_->measured.size()))
-        return {};
-    // Nearest sample on the (sorted) time axis.
-    const QVector<double>& time = current_->time;
-    auto it = std::lower_bound(time.begin(), time.end(), t);
-    if (it == time.end() || (it != time.begin() && t - *(it - 1) < *it - t))
-        --it;
-    const int k = int(it - time.begin());
-    const double measured = current_->measured[std::size_t(output)][k];
-    const double model = current_->predicted[std::size_t(output)][k];
-    auto number = [](double v) { return std::isfinite(v) ? QString::number(v, 'g', 5) : QStringLiteral("—"); };
-    const QString channel = output < int(current_->axisLabels.size()) ? current_->axisLabels[std::size_t(output)]
-                                                                      : QString();
-    return tr("t = %1 s   %2: measured %3, %4 %5")
-        .arg(time[k], 0, 'f', 3)
-        .arg(channel, number(measured), current_->modelName, number(model));
-}
-
-void PlotsPanel::drawTraces() {
-    if (!current_)
-        return;
-    if (!residual_->isChecked()) {
-        fillTracePlot(traces_, *current_);
-    } else {
-        TraceSet residual = *current_;
-        residual.title += tr(" — residual");
-        residual.modelName = tr("measured − model");
-        for (std::size_t j = 0; j < residual.measured.size(); ++j)
-            for (int k = 0; k < residual.measured[j].size(); ++k) {
-                residual.predicted[j][k] = residual.measured[j][k] - current_->predicted[j][k];
-                residual.measured[j][k] = 0.0;
-            }
-        fillTracePlot(traces_, residual);
-    }
-    traces_->replot();
-}
-
-void PlotsPanel::showSweep(const koopman::SweepResult& result) {
-    const int delays = result.request.delaysFrom;
-    fillNrmseBarChart(modelingBars_, result, delays, false);
-    fillNrmseBarChart(predictionBars_, result, delays, true);
+void PlotsPanel::showSweep(std::shared_ptr<const koopman::SweepResult> result) {
+    sweep_ = std::move(result);
+    highlighted_.clear();
+    const int delays = sweep_->request.delaysFrom;
+    fillNrmseBarChart(modelingBars_, *sweep_, delays, false);
+    fillNrmseBarChart(predictionBars_, *sweep_, delays, true);
     modelingBars_->replot();
     predictionBars_->replot();
 
-    fillDegreePlot(degree_, result, delays);
+    fillDegreePlot(degree_, *sweep_, delays);
     degree_->replot();
 }
 
+void PlotsPanel::highlightCells(const std::vector<const koopman::SweepCell*>& cells) {
+    highlighted_.clear();
+    if (sweep_)
+        for (const koopman::SweepCell* c : cells)
+            if (c && c->delays == sweep_->request.delaysFrom && nrmseBarPlace(*sweep_, *c))
+                highlighted_.push_back(c);
+    drawHighlights(modelingBars_);
+    drawHighlights(predictionBars_);
+}
+
+void PlotsPanel::drawHighlights(QCustomPlot* bars) {
+    for (int i = bars->itemCount() - 1; i >= 0; --i)
+        if (bars->item(i)->property(kHighlight).toBool())
+            bars->removeItem(i);
+    if (bars->axisRectCount() == 0)
+        return;
+    QCPAxisRect* rect = bars->axisRect(0);
+    for (const koopman::SweepCell* c : highlighted_) {
+        const auto place = nrmseBarPlace(*sweep_, *c);
+        // A band behind the whole column, so the bar is found even when it is short or
+        // replaced by a "diverged" mark; under the bars' layer, it hides nothing.
+        auto* band = new QCPItemRect(bars);
+        band->setProperty(kHighlight, true);
+        band->setLayer(QStringLiteral("background"));
+        band->setClipAxisRect(rect);
+        for (QCPItemPosition* corner : {band->topLeft, band->bottomRight}) {
+            corner->setAxes(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
+            corner->setTypeY(QCPItemPosition::ptAxisRectRatio);
+        }
+        band->topLeft->setCoords(place->key - place->width / 2, 0.0);
+        band->bottomRight->setCoords(place->key + place->width / 2, 1.0);
+        band->setPen(QPen(QColor(0, 0, 0, 160), 1.0, Qt::DashLine));
+        band->setBrush(QColor(255, 215, 0, 90));
+    }
+    bars->replot();
+}
+
 void PlotsPanel::clear() {
-    traceJob_.cancel();
-    cell_.reset();
-    session_.reset();
-    current_.reset();
-    for (QCustomPlot* p : plots()) {
+    traceView_->clear();
+    sweep_.reset();
+    highlighted_.clear();
+    for (QCustomPlot* p : {modelingBars_, predictionBars_, degree_}) {
         // Empty axes under no title: the old figures' titles go with their data.
         resetPlot(p, QString(), 1);
         p->legend->setVisible(false);
         p->replot();
     }
-    cursor_->setText(QString());
 }
 
 } // namespace kw
 
 namespace kw {
 
+namespace {
+
+const char* layoutName(TraceView::Layout layout) {
+    switch (layout) {
+    case TraceView::Layout::SideBySide: return "side by side";
+    case TraceView::Layout::Modeling: return "modeling";
+    case TraceView::Layout::Prediction: break;
+    }
+    return "prediction";
+}
+
+} // namespace
+
 nlohmann::json PlotsPanel::state() const {
     return {{"tab", tabs_->currentIndex()},
-            {"traces", traceRole() == koopman::PartRole::Train ? "modeling" : "prediction"},
-            {"residual", residual_->isChecked()}};
+            {"traces", layoutName(traceView_->layoutMode())},
+            {"residual", traceView_->residual()}};
 }
 
 QString PlotsPanel::setState(const nlohmann::json& s) {
@@ -233,13 +240,17 @@ QString PlotsPanel::setState(const nlohmann::json& s) {
     if (!tab.is_number_integer() || tab.get<int>() < 0 || tab.get<int>() >= tabs_->count())
         return tr("plots.tab: expected 0 … %1").arg(tabs_->count() - 1);
     const std::string traces = s.value("traces", std::string());
-    if (traces != "modeling" && traces != "prediction")
-        return tr("plots.traces: expected \"modeling\" or \"prediction\"");
+    std::optional<TraceView::Layout> layout;
+    for (const auto l : {TraceView::Layout::SideBySide, TraceView::Layout::Modeling, TraceView::Layout::Prediction})
+        if (traces == layoutName(l))
+            layout = l;
+    if (!layout)
+        return tr("plots.traces: expected \"side by side\", \"modeling\" or \"prediction\"");
     if (!s.contains("residual") || !s["residual"].is_boolean())
         return tr("plots.residual: expected true or false");
     tabs_->setCurrentIndex(tab.get<int>());
-    setTraceRole(traces == "modeling" ? koopman::PartRole::Train : koopman::PartRole::Test);
-    residual_->setChecked(s["residual"].get<bool>());
+    traceView_->setLayoutMode(*layout);
+    traceView_->setResidual(s["residual"].get<bool>());
     return {};
 }
 

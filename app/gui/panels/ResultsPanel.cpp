@@ -4,12 +4,15 @@
 #include "report/SweepTables.h"
 
 #include <QHeaderView>
+#include <QItemSelectionModel>
 #include <QSortFilterProxyModel>
 #include <QStandardItemModel>
 #include <QStringList>
 #include <QStyle>
 #include <QTableView>
 #include <QVBoxLayout>
+
+#include <algorithm>
 
 namespace kw {
 
@@ -71,7 +74,8 @@ ResultsPanel::ResultsPanel(QWidget* parent)
     view_->horizontalHeader()->setSortIndicator(-1, Qt::AscendingOrder);
     view_->setSortingEnabled(true);
     view_->setSelectionBehavior(QAbstractItemView::SelectRows);
-    view_->setSelectionMode(QAbstractItemView::SingleSelection);
+    // Several rows can be selected (Ctrl/Shift+click) to compare their traces.
+    view_->setSelectionMode(QAbstractItemView::ExtendedSelection);
     view_->setEditTriggers(QAbstractItemView::NoEditTriggers);
     view_->horizontalHeader()->setStretchLastSection(true);
     // Wide enough for every header from the start ("Prediction NRMSE", not "Prediction
@@ -237,16 +241,53 @@ void ResultsPanel::clear() {
 const QAbstractItemModel* ResultsPanel::shownModel() const { return proxy_; }
 
 const ResultEntry* ResultsPanel::selected() const {
-    const QModelIndexList rows = view_->selectionModel()->selectedRows();
-    if (rows.isEmpty())
-        return nullptr;
-    const int source = proxy_->mapToSource(rows.first()).row();
-    return source >= 0 && source < int(entries_.size()) ? &entries_[std::size_t(source)] : nullptr;
+    const QItemSelectionModel* selection = view_->selectionModel();
+    const QModelIndex current = selection->currentIndex();
+    if (current.isValid() && selection->isRowSelected(current.row(), QModelIndex())) {
+        const int source = proxy_->mapToSource(current).row();
+        if (source >= 0 && source < int(entries_.size()))
+            return &entries_[std::size_t(source)];
+    }
+    const std::vector<const ResultEntry*> all = selectedEntries();
+    return all.empty() ? nullptr : all.front();
+}
+
+std::vector<const ResultEntry*> ResultsPanel::selectedEntries() const {
+    QModelIndexList rows = view_->selectionModel()->selectedRows();
+    std::sort(rows.begin(), rows.end(), [](const QModelIndex& a, const QModelIndex& b) { return a.row() < b.row(); });
+    std::vector<const ResultEntry*> out;
+    for (const QModelIndex& row : rows) {
+        const int source = proxy_->mapToSource(row).row();
+        if (source >= 0 && source < int(entries_.size()))
+            out.push_back(&entries_[std::size_t(source)]);
+    }
+    return out;
+}
+
+int ResultsPanel::rowOf(const koopman::SweepCell* cell) const {
+    for (int r = 0; cell && r < int(entries_.size()); ++r)
+        if (entries_[std::size_t(r)].cell == cell)
+            return r;
+    return -1;
 }
 
 void ResultsPanel::selectRow(int modelRow) {
     const QModelIndex index = proxy_->mapFromSource(model_->index(modelRow, 0));
     view_->selectRow(index.row());
+    view_->scrollTo(index); // a row picked from a bar chart may be below the fold
+}
+
+void ResultsPanel::selectRows(const std::vector<int>& modelRows) {
+    QItemSelection rows;
+    for (const int r : modelRows) {
+        const QModelIndex index = proxy_->mapFromSource(model_->index(r, 0));
+        rows.select(index, index);
+    }
+    QItemSelectionModel* selection = view_->selectionModel();
+    if (!modelRows.empty())
+        selection->setCurrentIndex(proxy_->mapFromSource(model_->index(modelRows.front(), 0)),
+                                   QItemSelectionModel::NoUpdate);
+    selection->select(rows, QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
 }
 
 } // namespace kw

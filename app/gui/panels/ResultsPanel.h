@@ -66,14 +66,22 @@ public:
     [[nodiscard]] int rowCount() const;
     [[nodiscard]] const ResultEntry& entry(int modelRow) const { return entries_[std::size_t(modelRow)]; }
     [[nodiscard]] const std::vector<ResultEntry>& entries() const { return entries_; }
-    /// The entry of the selected row (in the sorted view), or null.
+    /// The entry of the selected row (in the sorted view), or null; of several selected rows,
+    /// the current one (the last clicked), else the topmost.
     [[nodiscard]] const ResultEntry* selected() const;
+    /// Every selected row's entry, top to bottom as shown (Ctrl/Shift+click selects several
+    /// to compare them).
+    [[nodiscard]] std::vector<const ResultEntry*> selectedEntries() const;
+    /// The row of a sweep cell of the last sweep, or -1.
+    [[nodiscard]] int rowOf(const koopman::SweepCell* cell) const;
     [[nodiscard]] std::shared_ptr<const koopman::SweepResult> lastSweep() const { return sweep_; }
     [[nodiscard]] QStandardItemModel* model() const { return model_; }
     /// The table as shown: sorted as the user sorted it (what exports write).
     [[nodiscard]] const QAbstractItemModel* shownModel() const;
     [[nodiscard]] QTableView* view() const { return view_; }
     void selectRow(int modelRow);
+    /// Selects exactly these rows (model rows), the first one current.
+    void selectRows(const std::vector<int>& modelRows);
     /// Selects the sweep cell with the lowest validation NRMSE among the best degrees;
     /// false when no cell of the last sweep validated.
     bool selectBestSweepCell();

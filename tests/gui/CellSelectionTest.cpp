@@ -135,6 +135,7 @@ private slots:
         QCOMPARE(results()->selected(), &target);
         QCOMPARE(results()->selectedEntries().size(), std::size_t(1));
         QCOMPARE(plots()->highlightedCells(), std::vector<const koopman::SweepCell*>{target.cell});
+        QVERIFY(bars->selectedPlottables().isEmpty()); // the band marks the cell, not QCP's selection
         // Between two groups of bars there is no cell: the selection stays.
         const QPoint between(int(rect->axis(QCPAxis::atBottom)->coordToPixel(1.5)),
                              rect->center().y());
@@ -170,6 +171,9 @@ private slots:
         for (const int r : rows)
             QVERIFY(names.count(kw::cellDisplayName(*results()->entry(r).cell)));
         QVERIFY(names.count(QStringLiteral("measured")));
+        // Long names wrap into rows: the legend is never cut at the plot's edge.
+        plot->replot();
+        QVERIFY(plot->legend->outerRect().width() >= plot->legend->minimumOuterSizeHint().width());
         QCOMPARE(int(colours.size()), 3);
         // Each cell's line is that cell's own free run.
         for (int k = 0; k < 2; ++k) {

@@ -94,7 +94,9 @@ void PlotsPanel::setUpInteraction(QCustomPlot* plot) {
 
 void PlotsPanel::setUpBarClicks(QCustomPlot* bars) {
     // A click anywhere in a bar's column picks its cell, so a short bar or a "diverged" mark
-    // is as easy to hit as a tall bar; a drag (panning) picks nothing.
+    // is as easy to hit as a tall bar; a drag (panning) picks nothing. QCustomPlot's own
+    // plottable selection is off here: it lit every bar of the basis clicked.
+    bars->setInteraction(QCP::iSelectPlottables, false);
     auto pressedAt = std::make_shared<QPoint>();
     connect(bars, &QCustomPlot::mousePress, this, [pressedAt](QMouseEvent* e) { *pressedAt = e->pos(); });
     connect(bars, &QCustomPlot::mouseRelease, this, [this, bars, pressedAt](QMouseEvent* e) {
@@ -125,7 +127,10 @@ void PlotsPanel::showEntries(const std::vector<const ResultEntry*>& entries,
         auto cell = cellOf(*e);
         const QString name = cellDisplayName(*cell);
         if (!e->outcome->model || !own) {
-            left << tr("%1 kept no model").arg(name);
+            // A sweep keeps the models of its best cells and baselines only.
+            left << (e->cell && e->outcome->status == koopman::FitStatus::Ok
+                         ? tr("%1 (the sweep keeps the best cells' models only)").arg(name)
+                         : tr("%1 kept no model").arg(name));
             continue;
         }
         // Compared traces share one measured trace: a row of another session stays out.

@@ -24,13 +24,14 @@ QString roleHeading(koopman::PartRole role) {
                                             : QObject::tr("Prediction (test parts)");
 }
 
-// "Modeling (training parts): NRMSE 0.0123", or the reason there is no number.
+// "Modeling (training parts)" over "NRMSE 0.0123" (or the reason there is no number): two
+// lines, as one was cut at both ends in a half-width column of a laptop screen.
 QString scoredHeading(const koopman::SweepCell& cell, koopman::PartRole role) {
     const koopman::PartSetScore& score =
         role == koopman::PartRole::Train ? cell.outcome.train : cell.outcome.test;
     if (score.status == koopman::FitStatus::Ok && score.nrmse)
-        return QObject::tr("%1: NRMSE %2").arg(roleHeading(role)).arg(*score.nrmse, 0, 'g', 4);
-    return QObject::tr("%1: %2").arg(roleHeading(role),
+        return QObject::tr("%1\nNRMSE %2").arg(roleHeading(role)).arg(*score.nrmse, 0, 'g', 4);
+    return QObject::tr("%1\n%2").arg(roleHeading(role),
                                      QString::fromLatin1(koopman::toString(score.status)));
 }
 

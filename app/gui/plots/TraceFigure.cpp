@@ -71,6 +71,11 @@ std::vector<TracePanelRef> fillTraceFigure(QCustomPlot* plot, const TraceFigure&
     // resetPlot lays out the title, the legend row and one panel; the panel's place takes a
     // grid of columns instead, each headed by its role.
     QCPAxisRect* first = resetPlot(plot, figure.title, 1).front();
+    // Compared cells' names are long ("KLM / gaussian / ρ = 1 (d = 1)"): as many a row as
+    // the plot's width holds, so none is cut at the edge (set before the entries: a grid
+    // wraps only what is added after).
+    if (figure.cellNames.size() > 1)
+        plot->legend->setWrap(std::max(2, plot->width() / 260));
     plot->plotLayout()->remove(first);
     for (QCPMarginGroup* old :
          plot->findChildren<QCPMarginGroup*>(QStringLiteral("traceColumnMargins")))

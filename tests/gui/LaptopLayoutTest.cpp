@@ -32,6 +32,7 @@
 #include <qcustomplot.h>
 
 #include <cmath>
+#include <set>
 
 namespace {
 
@@ -163,6 +164,11 @@ private slots:
                 }
             }
         QVERIFY(plot->legend->visible());
+        // One legend for both panels: every line its own colour (duty and angle were both blue).
+        std::set<QRgb> colours;
+        for (int g = 0; g < plot->graphCount(); ++g)
+            colours.insert(plot->graph(g)->pen().color().rgb());
+        QCOMPARE(int(colours.size()), plot->graphCount());
         QVERIFY2(plot->legend->outerRect().width() >= plot->legend->minimumOuterSizeHint().width(),
                  qPrintable(QStringLiteral("legend %1 px of %2").arg(plot->legend->outerRect().width())
                                 .arg(plot->legend->minimumOuterSizeHint().width())));

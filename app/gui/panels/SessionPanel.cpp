@@ -250,13 +250,13 @@ void SessionPanel::showRun(int row) {
     plot_->legend->setWrap(3);
     const QVector<double> t(run.t.data(), run.t.data() + run.t.size());
     auto addSeries = [&](QCPAxisRect* rect, const koopman::Matrix& m,
-                         const koopman::ChannelList& channels, const QString& axis) {
+                         const koopman::ChannelList& channels, const QString& axis, int firstColour) {
         for (int c = 0; c < int(m.cols()); ++c) {
             auto* graph = plot_->addGraph(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
             const koopman::Vector col = m.col(c);
             graph->setData(t, QVector<double>(col.data(), col.data() + col.size()), true);
             graph->setName(QString::fromStdString(channels[std::size_t(c)].name));
-            graph->setPen(QPen(seriesColor(c)));
+            graph->setPen(QPen(seriesColor(firstColour + c)));
         }
         rect->axis(QCPAxis::atLeft)->setLabel(axis);
         rect->axis(QCPAxis::atBottom)->rescale();
@@ -265,8 +265,9 @@ void SessionPanel::showRun(int row) {
         for (QCPAxis* a : {rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft)})
             a->ticker()->setTickCount(kRawPlotTicks);
     };
-    addSeries(rects[0], run.u, session_->inputs, tr("inputs"));
-    addSeries(rects[1], run.y, session_->outputs, tr("outputs"));
+    // One legend for both panels: the outputs' colours follow the inputs', never repeat them.
+    addSeries(rects[0], run.u, session_->inputs, tr("inputs"), 0);
+    addSeries(rects[1], run.y, session_->outputs, tr("outputs"), int(run.u.cols()));
     // One time label, under the lower panel.
     rects[1]->axis(QCPAxis::atBottom)->setLabel(tr("time (s)"));
     plot_->replot();

@@ -257,8 +257,8 @@ std::vector<std::size_t> shardPositions(std::size_t totalCells, SweepShard shard
 void markBestCells(std::vector<SweepCell>& cells) {
     std::map<GroupKey, SweepCell*> leaders;
     for (SweepCell& cell : cells) {
-        cell.best = cell.baseline && cell.canBeBest();
-        if (cell.baseline || !cell.canBeBest())
+        cell.best = cell.baseline && cell.validationNrmse().has_value();
+        if (cell.baseline || !cell.validationNrmse())
             continue;
         SweepCell*& leader = leaders[groupOf(cell)];
         if (!leader || ranksBefore(cell, *leader))
@@ -308,14 +308,6 @@ std::optional<double> SweepCell::validationNrmse() const {
     if (!outcome.validation || outcome.validation->status != FitStatus::Ok)
         return std::nullopt;
     return outcome.validation->nrmse;
-}
-
-bool SweepCell::canBeBest() const {
-    // The issue-13 finding: a Gaussian KBM whose training free run diverged was marked best
-    // because only the hold-out fit ranks cells.
-    const auto diverged = [](FitStatus s) { return s == FitStatus::Diverged; };
-    return validationNrmse().has_value() && !diverged(outcome.status) &&
-           !diverged(outcome.train.status) && !diverged(outcome.test.status);
 }
 
 const SweepCell* SweepResult::baselineFor(int delays) const {
@@ -475,7 +467,7 @@ SweepResult runSweepWithStatus(const Session& session, const SweepRequest& reque
             ran[i] = 1;
             if (!cell.baseline) {
                 SweepCell*& leader = leaders[groupOf(cell)];
-                if (!cell.canBeBest()) { // the same rule as markBestCells: its model is never shown
+                if (!cell.validationNrmse()) {
                     cell.outcome.model.reset();
                 } else if (!leader || ranksBefore(cell, *leader)) {
                     if (leader)

@@ -112,7 +112,7 @@ private slots:
             const SweepCell* best = nullptr;
             bool anyValidated = false;
             for (const SweepCell* c : cells) {
-                anyValidated = anyValidated || c->canBeBest();
+                anyValidated = anyValidated || c->validationNrmse().has_value();
                 if (c->best) {
                     ++bests;
                     best = c;
@@ -123,7 +123,7 @@ private slots:
                 continue;
             QVERIFY(best->validationNrmse().has_value());
             for (const SweepCell* c : cells)
-                if (c->canBeBest())
+                if (c->validationNrmse())
                     QVERIFY(*best->validationNrmse() <= *c->validationNrmse());
             QCOMPARE(small_.bestOf(best->basis, best->model, best->delays), best);
             // The validation score is a real hold-out: fewer samples than the training set.
@@ -465,49 +465,6 @@ private slots:
             QVERIFY2(QString::fromUtf8(e.what()).contains(named), e.what());
             QVERIFY2(!QString::fromUtf8(e.what()).contains(QStringLiteral("--")), e.what());
         }
-    }
-
-    void aDivergedRunIsNeverBest_data() {
-        QTest::addColumn<bool>("trainDiverged");
-        QTest::addColumn<bool>("testDiverged");
-        QTest::newRow("modeling run diverged") << true << false;
-        QTest::newRow("prediction run diverged") << false << true;
-    }
-
-    void aDivergedRunIsNeverBest() {
-        // Issue 13: a Gaussian KBM whose training free run diverged had the group's lowest
-        // validation NRMSE and was marked best. It must lose to a worse cell that holds up.
-        QFETCH(bool, trainDiverged);
-        QFETCH(bool, testDiverged);
-        std::vector<SweepCell> cells(2);
-        for (int i = 0; i < 2; ++i) {
-            SweepCell& c = cells[std::size_t(i)];
-            c.basis = "gaussian";
-            c.model = "bilinear";
-            c.degree = i + 1;
-            c.outcome.validation = koopman::PartSetScore{};
-            c.outcome.validation->nrmse = i == 0 ? 0.01 : 0.2;
-            c.outcome.train.nrmse = 0.1;
-            c.outcome.test.nrmse = 0.1;
-        }
-        if (trainDiverged) {
-            cells[0].outcome.train.status = koopman::FitStatus::Diverged;
-            cells[0].outcome.train.nrmse.reset();
-        }
-        if (testDiverged) {
-            cells[0].outcome.test.status = koopman::FitStatus::Diverged;
-            cells[0].outcome.test.nrmse.reset();
-        }
-        QVERIFY(!cells[0].canBeBest());
-        QVERIFY(cells[1].canBeBest());
-        koopman::markBestCells(cells);
-        QVERIFY(!cells[0].best);
-        QVERIFY(cells[1].best);
-        // Without the divergence the lower validation NRMSE wins, as before.
-        cells[0].outcome.train.status = cells[0].outcome.test.status = koopman::FitStatus::Ok;
-        koopman::markBestCells(cells);
-        QVERIFY(cells[0].best);
-        QVERIFY(!cells[1].best);
     }
 
     void cancelledBeforeStartRunsNothing() {

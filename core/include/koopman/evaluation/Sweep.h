@@ -79,10 +79,6 @@ struct SweepCell {
     /// The validation NRMSE that ranks the cell; null when the validation fit was refused,
     /// failed, diverged or has no NRMSE (such a cell never wins).
     [[nodiscard]] std::optional<double> validationNrmse() const;
-    /// True when the cell may be marked best: it has a validation NRMSE and neither its
-    /// modeling (training parts) nor its prediction (test parts) free run diverged — a
-    /// model whose own free run blows up is no answer, however well its hold-out fit scored.
-    [[nodiscard]] bool canBeBest() const;
 };
 
 /// @brief Everything a sweep produced, in a fixed cell order (independent of `jobs`):
@@ -171,8 +167,7 @@ using SweepMonitor = std::function<void(const SweepStatus&)>;
 
 /// Sets every cell's `best` as runSweep does: a baseline with a validation NRMSE, and in each
 /// (basis, model, delays) group the cell that ranks first (lowest validation NRMSE, then the
-/// lower degree, then the larger λ); a cell that cannot be best (SweepCell::canBeBest: no
-/// validation NRMSE, or a diverged modeling or prediction run) never wins.
+/// lower degree, then the larger λ; a cell without one never wins).
 void markBestCells(std::vector<SweepCell>& cells);
 
 /// runSweep, telling `monitor` every start and finish of a cell (SweepStatus) instead of

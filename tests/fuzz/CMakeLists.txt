@@ -22,6 +22,12 @@ foreach(target IN LISTS kw_fuzz_targets)
                  COMMAND ${exe} "${CMAKE_CURRENT_SOURCE_DIR}/corpus/${lower}"
                          "${CMAKE_SOURCE_DIR}/tests/data/bad/fuzz/${lower}")
         set_tests_properties(test_fuzz_replay_${lower} PROPERTIES LABELS "fuzz" TIMEOUT 120)
+        if(lower STREQUAL "mat")
+            # A hostile .mat names a 100 GB variable and libmatio callocs it: that NULL is the
+            # refusal under test, but ASan would abort on the request instead (as fuzz.sh).
+            set_tests_properties(test_fuzz_replay_${lower} PROPERTIES ENVIRONMENT_MODIFICATION
+                "ASAN_OPTIONS=string_append::allocator_may_return_null=1")
+        endif()
     endif()
     target_link_libraries(${exe} PRIVATE koopman_evaluation koopman_protocol)
     target_include_directories(${exe} PRIVATE "${CMAKE_SOURCE_DIR}/tests/support")

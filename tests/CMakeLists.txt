@@ -12,6 +12,9 @@ set(KW_TEST_TIMEOUT_SCALE 1)
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
     set(KW_TEST_TIMEOUT_SCALE 4)
 endif()
+# Qt Test's own watchdog (5 min per test function) scales too: a sanitized GUI or sweep test
+# function beside another test on two cores can take longer than that without hanging.
+math(EXPR KW_QTEST_FUNCTION_TIMEOUT "300000 * ${KW_TEST_TIMEOUT_SCALE}")
 
 # kw_add_test(<name> SOURCES <files...> LIBS <libs...> [LABELS <labels...>] [TIMEOUT <s>])
 function(kw_add_test name)
@@ -31,7 +34,7 @@ function(kw_add_test name)
     endif()
     math(EXPR ARG_TIMEOUT "${ARG_TIMEOUT} * ${KW_TEST_TIMEOUT_SCALE}")
     set_tests_properties(${name} PROPERTIES
-        ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+        ENVIRONMENT "QT_QPA_PLATFORM=offscreen;KW_TEST_TIMEOUT_SCALE=${KW_TEST_TIMEOUT_SCALE};QTEST_FUNCTION_TIMEOUT=${KW_QTEST_FUNCTION_TIMEOUT}"
         TIMEOUT ${ARG_TIMEOUT}
         LABELS "${ARG_LABELS}")
 endfunction()

@@ -75,13 +75,15 @@ class SessionSwitchTest : public QObject {
         setup->setDelays(1);
     }
 
-    // A sweep whose last cells take many seconds on the pendulum: the lifted linear model
-    // on the Fourier basis of degree 4 (6,560 functions), so a cancel lands while it runs.
+    // A sweep with cells that take a while on the pendulum: cells run largest first, so the
+    // lifted linear models on Fourier degrees 3 and 2 (2,400 and 624 functions, about 3 s and
+    // 0.5 s here, longer under sanitizers) start first and a cancel at the first finished
+    // cell lands while the other still runs. Degree 4 would only make the test slow (60 s).
     void setSlowSweep() {
         kw::ModelSetupPanel* setup = window_->modelSetupPanel();
         setup->setSweepBases({QStringLiteral("monomial"), QStringLiteral("fourier")});
         setup->setSweepModels({QStringLiteral("linear")});
-        setup->setSweepDegrees(1, 4);
+        setup->setSweepDegrees(1, 3);
     }
 
     int sweepRows() const {
@@ -277,7 +279,7 @@ private slots:
         QVERIFY(other.openPath(pendulum()));
         other.modelSetupPanel()->setSweepBases({QStringLiteral("monomial"), QStringLiteral("fourier")});
         other.modelSetupPanel()->setSweepModels({QStringLiteral("linear")});
-        other.modelSetupPanel()->setSweepDegrees(1, 4);
+        other.modelSetupPanel()->setSweepDegrees(1, 3); // the window waits for its cells
         other.runSweep();
         QVERIFY(other.jobRunner()->isBusy());
         QVERIFY(other.close()); // nothing unsaved yet: Discard offered, Save not

@@ -13,6 +13,7 @@
 #include <QThread>
 #include <QtTest>
 
+#include <algorithm>
 #include <memory>
 
 namespace {
@@ -24,6 +25,13 @@ koopman::FitRequest linearFit(double ridge) {
     r.config.basisParams["degree"] = 2;
     r.config.ridge = ridge; // tells the two fits apart
     return r;
+}
+
+/// A wait bound that still means "hung", not "slow": sanitized builds run the suite 2–5x
+/// slower, and tests/CMakeLists.txt passes the factor it scales CTest's timeouts by.
+int waitMs(int ms) {
+    const int scale = qEnvironmentVariableIntValue("KW_TEST_TIMEOUT_SCALE");
+    return ms * std::max(1, scale);
 }
 
 void flushDeliveries() {
@@ -89,21 +97,22 @@ private slots:
         QSignalSpy idle(&runner, &kw::JobRunner::idle);
         QSignalSpy progress(&runner, &kw::JobRunner::progress);
         koopman::SweepRequest request;
-        // The lifted linear model on Fourier degree 4 (6,560 functions) takes seconds: the
-        // cancel lands before the last cells are done.
+        // Cells run largest first on the one thread: the lifted linear model on Fourier
+        // degree 3 (2,400 functions, about 3 s), then degree 2 (624, about 0.5 s), so the
+        // cancel at the first finished cell lands while the second runs and six are left.
         request.bases = {"monomial", "fourier"};
         request.models = {"linear"};
         request.degreeFrom = 1;
-        request.degreeTo = 4;
+        request.degreeTo = 3;
         const quint64 g = runner.startSweep(session_, request);
         QVERIFY(runner.isBusy());
-        QVERIFY(progress.wait(120000)); // at least one cell finished
+        QVERIFY(progress.wait(waitMs(120000))); // at least one cell finished
         const int total = progress.first().at(2).toInt();
         runner.cancel();
         QCOMPARE(cancelled.count(), 1);
         QCOMPARE(cancelled.first().at(0).toULongLong(), g);
         QVERIFY(runner.isStopping());
-        QVERIFY(idle.wait(120000));
+        QVERIFY(idle.wait(waitMs(120000)));
         QVERIFY(!runner.isBusy());
         QCOMPARE(failed.count(), 0);
         QCOMPARE(finished.count(), 1);

@@ -209,26 +209,23 @@ void SerialPanel::buildUi() {
     role_ = new QComboBox(excitation);
     role_->addItem(tr("train"));
     role_->addItem(tr("test"));
-    const auto label = [excitation](const QString& text) { return new QLabel(text, excitation); };
+    // Two label–field pairs per row: columns 0/1 and 2/3.
+    const auto field = [excitation, grid](int row, int pair, const QString& text, QWidget* w) {
+        grid->addWidget(new QLabel(text, excitation), row, 2 * pair);
+        grid->addWidget(w, row, 2 * pair + 1);
+    };
     auto* sessionRow = new QHBoxLayout;
     sessionRow->addWidget(session_, 1);
     sessionRow->addWidget(browse);
-    grid->addWidget(label(tr("Session")), 0, 0);
+    grid->addWidget(new QLabel(tr("Session"), excitation), 0, 0);
     grid->addLayout(sessionRow, 0, 1, 1, 3);
-    grid->addWidget(label(tr("Run")), 1, 0);
-    grid->addWidget(run_, 1, 1);
-    grid->addWidget(label(tr("Role")), 1, 2);
-    grid->addWidget(role_, 1, 3);
-    grid->addWidget(label(tr("Duration")), 2, 0);
-    grid->addWidget(duration_, 2, 1);
-    grid->addWidget(label(tr("T")), 2, 2);
-    grid->addWidget(transition_, 2, 3);
-    grid->addWidget(label(tr("Lowest")), 3, 0);
-    grid->addWidget(lo_, 3, 1);
-    grid->addWidget(label(tr("Highest")), 3, 2);
-    grid->addWidget(hi_, 3, 3);
-    grid->addWidget(label(tr("Seed")), 4, 0);
-    grid->addWidget(seed_, 4, 1);
+    field(1, 0, tr("Run"), run_);
+    field(1, 1, tr("Role"), role_);
+    field(2, 0, tr("Duration"), duration_);
+    field(2, 1, tr("T"), transition_);
+    field(3, 0, tr("Lowest"), lo_);
+    field(3, 1, tr("Highest"), hi_);
+    field(4, 0, tr("Seed"), seed_);
     transition_->setToolTip(tr("Transition time T: how long the excitation takes to move "
                                "from one level to the next"));
     grid->setColumnStretch(1, 1);

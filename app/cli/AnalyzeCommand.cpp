@@ -19,13 +19,11 @@ namespace kwcli {
 namespace {
 
 void addAnalyzeOptions(QCommandLineParser& parser) {
-    parser.setApplicationDescription(QStringLiteral(
+    addModelCommandArguments(parser, QStringLiteral("analyze"), QStringLiteral(
         "Eigenvalues and modes of a saved model's state matrix, the frequency response of a "
         "linear model (KLM, SSM) in the session's units, and with --session the h-step NRMSE "
         "for h = 1..H and the residual correlations of the one-step predictions "
         "(docs/analysis.md)."));
-    parser.addPositionalArgument(QStringLiteral("analyze"), QStringLiteral("The command."));
-    parser.addPositionalArgument(QStringLiteral("MODEL.json"), QStringLiteral("A saved model."));
     parser.addOption({QStringLiteral("session"),
                       QStringLiteral("Session for the horizon curve and the residuals (its test "
                                      "parts, else its training parts); also gives Ts."),

@@ -19,6 +19,13 @@ void addPluginDirOption(QCommandLineParser& parser) {
                       QStringLiteral("DIR")});
 }
 
+void addModelCommandArguments(QCommandLineParser& parser, const QString& command,
+                              const QString& description) {
+    parser.setApplicationDescription(description);
+    parser.addPositionalArgument(command, QStringLiteral("The command."));
+    parser.addPositionalArgument(QStringLiteral("MODEL.json"), QStringLiteral("A saved model."));
+}
+
 void addJsonOption(QCommandLineParser& parser) {
     parser.addOption({QStringLiteral("json"),
                       QStringLiteral("Print one JSON document on stdout.")});
@@ -82,9 +89,10 @@ QStringList pluginDirsOf(const QStringList& arguments) {
     return dirs;
 }
 
-koopman::SavedModel loadModelArgument(const QString& path, const kw::PluginRegistry& registry) {
+koopman::SavedModel loadModelArgument(const QString& path, const kw::PluginRegistry& registry,
+                                      nlohmann::json* document) {
     try {
-        return koopman::loadSavedModelFile(path.toStdString(), registry.lookup());
+        return koopman::loadSavedModelFile(path.toStdString(), registry.lookup(), document);
     } catch (const koopman::InputError& e) {
         throw CliError(e.what());
     }

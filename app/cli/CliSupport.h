@@ -22,6 +22,10 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+/// The help header of a command that reads a saved model: its description and the positional
+/// arguments `<command> MODEL.json` (analyze, predict, export).
+void addModelCommandArguments(QCommandLineParser& parser, const QString& command,
+                              const QString& description);
 /// Adds `--plugin-dir DIR` (repeatable) to a command's parser.
 void addPluginDirOption(QCommandLineParser& parser);
 /// Adds `--json`.
@@ -48,9 +52,10 @@ void parseOrThrow(QCommandLineParser& parser, const QStringList& arguments,
                                                    const QCommandLineParser& parser);
 
 /// Loads the saved model MODEL.json through the registry's plugins; an InputError becomes a
-/// CliError with the same one-line message.
+/// CliError with the same one-line message. `document` receives the JSON as read.
 [[nodiscard]] koopman::SavedModel loadModelArgument(const QString& path,
-                                                    const kw::PluginRegistry& registry);
+                                                  const kw::PluginRegistry& registry,
+                                                  nlohmann::json* document = nullptr);
 
 /// Integer / double / byte-size option with range checks; a bad value → CliError naming it.
 [[nodiscard]] int intOption(const QCommandLineParser& parser, const QString& name, int fallback,

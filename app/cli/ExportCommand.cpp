@@ -17,11 +17,9 @@ namespace kwcli {
 namespace {
 
 void addExportOptions(QCommandLineParser& p) {
-    p.setApplicationDescription(QStringLiteral(
+    addModelCommandArguments(p, QStringLiteral("export"), QStringLiteral(
         "Writes a saved model (MODEL.json from fit --save) for other tools: its matrices,\n"
         "scaling, basis description, plugin ids and parameters (layout: docs/export.md)."));
-    p.addPositionalArgument(QStringLiteral("export"), QStringLiteral("The command."));
-    p.addPositionalArgument(QStringLiteral("MODEL.json"), QStringLiteral("A saved model."));
     p.addOption({QStringLiteral("mat"),
                  QStringLiteral("Write a MATLAB v5 .mat file: one struct 'sysid' (params, "
                                 "plugins, scaling, channels, model, basis, nrmse, meta)."),
@@ -50,21 +48,15 @@ int runExportCommand(const QStringList& arguments) {
 
     // The model is rebuilt through its plugins first, so that a broken file is refused with
     // the loader's message rather than exported half-read.
+    nlohmann::json saved;
+    (void)loadModelArgument(parser.positionalArguments().at(1), *registry, &saved);
     koopman::ModelArrays arrays;
     try {
-        const nlohmann::json saved =
-            koopman::readJsonFile(modelFile, koopman::kMaxDocumentBytes, modelFile);
-        try {
-            (void)koopman::loadSavedModel(saved, registry->lookup());
-            arrays = koopman::modelArraysOf(saved);
-        } catch (const koopman::InputError& e) {
-            throw koopman::InputError(place + ": " + koopman::printable(e.what()));
-        } catch (const nlohmann::json::exception& e) {
-            throw koopman::InputError(place + ": saved model is malformed (" +
-                                      koopman::printable(e.what()) + ")");
-        }
+        arrays = koopman::modelArraysOf(saved);
     } catch (const koopman::InputError& e) {
-        throw CliError(e.what());
+        throw CliError(place + ": " + koopman::printable(e.what()));
+    } catch (const nlohmann::json::exception& e) {
+        throw CliError(place + ": saved model is malformed (" + koopman::printable(e.what()) + ")");
     }
 
     nlohmann::json written = nlohmann::json::object();

@@ -31,11 +31,9 @@ const char* roleName(koopman::PartRole role) {
 }
 
 void addPredictOptions(QCommandLineParser& parser) {
-    parser.setApplicationDescription(QStringLiteral(
+    addModelCommandArguments(parser, QStringLiteral("predict"), QStringLiteral(
         "Free-runs a saved model on the parts of SESSION and prints the NRMSE of every run and "
         "part (METHOD.md §7)."));
-    parser.addPositionalArgument(QStringLiteral("predict"), QStringLiteral("The command."));
-    parser.addPositionalArgument(QStringLiteral("MODEL.json"), QStringLiteral("A saved model."));
     parser.addPositionalArgument(QStringLiteral("SESSION"),
                                  QStringLiteral("Session folder, session.json, .csv or .mat."));
     parser.addOption({QStringLiteral("run"), QStringLiteral("Only the parts of this run."),

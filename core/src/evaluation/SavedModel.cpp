@@ -162,12 +162,16 @@ SavedModel loadSavedModel(const nlohmann::json& saved, const PluginLookup& plugi
     return out;
 }
 
-SavedModel loadSavedModelFile(const std::filesystem::path& file, const PluginLookup& plugins) {
+SavedModel loadSavedModelFile(const std::filesystem::path& file, const PluginLookup& plugins,
+                              nlohmann::json* document) {
     // Regular file, size and nesting caps, 1e999 named by line and column (SafeInput.h).
-    const nlohmann::json saved = readJsonFile(file, kMaxDocumentBytes, file.string());
+    nlohmann::json saved = readJsonFile(file, kMaxDocumentBytes, file.string());
     const std::string place = printable(file.string());
     try {
-        return loadSavedModel(saved, plugins);
+        SavedModel model = loadSavedModel(saved, plugins);
+        if (document)
+            *document = std::move(saved);
+        return model;
     } catch (const InputError& e) {
         throw InputError(place + ": " + printable(e.what()));
     } catch (const nlohmann::json::exception& e) {

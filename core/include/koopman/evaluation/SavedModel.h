@@ -38,9 +38,11 @@ struct SavedModel {
 /// this build does not read, a missing or malformed field, or a plugin that is not loaded.
 [[nodiscard]] SavedModel loadSavedModel(const nlohmann::json& saved, const PluginLookup& plugins);
 
-/// Reads and rebuilds MODEL.json; errors name the file.
+/// Reads and rebuilds MODEL.json; errors name the file. With `document`, also hands back the
+/// JSON as read (the exporters write its arrays once the model has been seen to rebuild).
 [[nodiscard]] SavedModel loadSavedModelFile(const std::filesystem::path& file,
-                                            const PluginLookup& plugins);
+                                            const PluginLookup& plugins,
+                                            nlohmann::json* document = nullptr);
 
 /// Checks that a session has the channels a saved model was fitted on (same names, same
 /// order); throws InputError naming the first channel that differs.

@@ -157,7 +157,8 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
     connect(plots_, &PlotsPanel::errorOccurred, log_, &LogPanel::warning);
     connect(analysis_, &AnalysisPanel::errorOccurred, log_, &LogPanel::warning);
     // One selection for the table, the bar charts, the traces and the analysis.
-    new CellSelection(results_, plots_, analysis_, [this] { return session_->sharedSession(); }, this);
+    new CellSelection(results_, plots_, analysis_, [this] { return session_->sharedSession(); },
+                      registry_.lookup(), this);
     connect(runner_, &JobRunner::started, this, [this](quint64, const QString& what) {
         cancel_->setEnabled(true);
         sweepTotal_ = 0;

@@ -42,3 +42,5 @@ kw_add_test(test_gui_keyboard_access SOURCES KeyboardAccessTest.cpp LIBS koopman
 add_dependencies(test_gui_keyboard_access ${kw_plugin_targets})
 kw_add_test(test_gui_reproduce_paper SOURCES ReproducePaperTest.cpp LIBS koopman_gui TIMEOUT 600)
 add_dependencies(test_gui_reproduce_paper ${kw_plugin_targets})
+kw_add_test(test_gui_cell_refit SOURCES CellRefitTest.cpp LIBS koopman_gui TIMEOUT 600)
+add_dependencies(test_gui_cell_refit ${kw_plugin_targets})

@@ -20,8 +20,14 @@ namespace {
 /// The entry as a sweep cell: the sweep's own cell (shared with the sweep result), or one
 /// made for a single fit. Shared with the worker, like the session.
 std::shared_ptr<const koopman::SweepCell> cellOf(const ResultEntry& entry) {
-    if (entry.cell && entry.sweep)
+    if (entry.cell && entry.sweep && entry.outcome.get() == &entry.cell->outcome)
         return std::shared_ptr<const koopman::SweepCell>(entry.sweep, entry.cell); // no copy
+    if (entry.cell) {
+        // A refit cell (CellRefitter): the sweep's cell with the row's outcome and its model.
+        auto cell = std::make_shared<koopman::SweepCell>(*entry.cell);
+        cell->outcome = *entry.outcome;
+        return cell;
+    }
     auto cell = std::make_shared<koopman::SweepCell>();
     cell->basis = entry.outcome->config.basis;
     cell->model = entry.outcome->config.model;

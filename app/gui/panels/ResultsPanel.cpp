@@ -264,6 +264,17 @@ std::vector<const ResultEntry*> ResultsPanel::selectedEntries() const {
     return out;
 }
 
+bool ResultsPanel::keepRefit(const std::shared_ptr<const koopman::SweepResult>& sweep,
+                             const koopman::SweepCell* cell,
+                             std::shared_ptr<const koopman::FitOutcome> outcome) {
+    for (ResultEntry& e : entries_)
+        if (e.sweep == sweep && e.cell == cell) {
+            e.outcome = std::move(outcome);
+            return true;
+        }
+    return false;
+}
+
 int ResultsPanel::rowOf(const koopman::SweepCell* cell) const {
     for (int r = 0; cell && r < int(entries_.size()); ++r)
         if (entries_[std::size_t(r)].cell == cell)

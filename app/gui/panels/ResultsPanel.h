@@ -75,6 +75,12 @@ public:
     /// The row of a sweep cell of the last sweep, or -1.
     [[nodiscard]] int rowOf(const koopman::SweepCell* cell) const;
     [[nodiscard]] std::shared_ptr<const koopman::SweepResult> lastSweep() const { return sweep_; }
+    /// Keeps `outcome` (the cell's scores with a refit model, CellRefitter) as the row of
+    /// `cell` of `sweep`, so that selecting it again draws at once; false when the table no
+    /// longer holds that sweep's row.
+    bool keepRefit(const std::shared_ptr<const koopman::SweepResult>& sweep,
+                   const koopman::SweepCell* cell,
+                   std::shared_ptr<const koopman::FitOutcome> outcome);
     [[nodiscard]] QStandardItemModel* model() const { return model_; }
     /// The table as shown: sorted as the user sorted it (what exports write).
     [[nodiscard]] const QAbstractItemModel* shownModel() const;

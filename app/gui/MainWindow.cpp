@@ -2,7 +2,7 @@
 
 #include "gui/CellSelection.h"
 #include "gui/DialogFolders.h"
-#include "gui/ReproducePaperJob.h"
+#include "gui/ReproducePaperAction.h"
 #include "gui/ResultsExport.h"
 #include "gui/Screenshots.h"
 #include "gui/SweepFeedback.h"
@@ -29,7 +29,6 @@
 #include <QAction>
 #include <QCloseEvent>
 #include <QApplication>
-#include <QDesktopServices>
 #include <QDir>
 #include <QDockWidget>
 #include <QFileDialog>
@@ -44,7 +43,6 @@
 #include <QSettings>
 #include <QStatusBar>
 #include <QTabWidget>
-#include <QUrl>
 #include <qcustomplot.h>
 
 #include <algorithm>
@@ -58,7 +56,11 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
       plots_(new PlotsPanel(this)), analysis_(new AnalysisPanel(this)), log_(new LogPanel(this)), runner_(new JobRunner(registry, 0, this)),
       progress_(new QProgressBar(this)), cancel_(new QPushButton(tr("Cancel"), this)),
       status_(new ElidedLabel(1, this)), sweepFeedback_(new SweepFeedback(this)),
-      reproduce_(new ReproducePaperJob(registry, this)) {
+      reproduce_(new ReproducePaperAction(
+          registry,
+          {progress_, kProgressSteps, cancel_, log_,
+           [this](const QString& text, bool isError) { showStatus(text, isError); }},
+          this)) {
     setWindowTitle(tr("Koopman Workbench"));
     setCentralWidget(plots_);
     // The analysis of the selected model (docs/analysis.md) is one more tab of the plots.
@@ -138,7 +140,7 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
     statusBar()->addPermanentWidget(progress_);
     statusBar()->addPermanentWidget(cancel_);
     createMenus();
-    wireReproducePaper();
+    connect(reproduce_, &ReproducePaperAction::ended, this, &MainWindow::jobFinished);
     learnMachineRate();
 
     for (const PluginLoadError& e : registry_.errors())
@@ -319,7 +321,10 @@ void MainWindow::createMenus() {
     run->addAction(tr("&Cancel"), QKeySequence(tr("Ctrl+.")), this, &MainWindow::cancelJob);
     run->addSeparator();
     run->addAction(tr("&Reproduce the paper…"), QKeySequence(tr("Ctrl+Shift+R")), this,
-                   &MainWindow::chooseReproduceFolder);
+                   [this] {
+                       if (const QString folder = reproduce_->chooseFolder(); !folder.isEmpty())
+                           reproducePaper(folder);
+                   });
     QMenu* exp = menuBar()->addMenu(tr("&Export"));
     exp->addAction(tr("Current &plot (PNG, PDF, SVG)…"), QKeySequence(tr("Ctrl+E")), this, &MainWindow::exportCurrentPlot);
     exp->addAction(tr("&Results table (CSV, Markdown, LaTeX, JSON)…"), QKeySequence(tr("Ctrl+Shift+T")), this, &MainWindow::exportResults);
@@ -538,56 +543,17 @@ void MainWindow::cancelJob() {
     reproduce_->cancel();
 }
 
-void MainWindow::chooseReproduceFolder() {
-    const QString folder = QFileDialog::getExistingDirectory(
-        this, tr("Reproduce the paper into (the arms' sessions and the report)"),
-        dialogFolders::startPath(dialogFolders::Kind::Export));
-    if (folder.isEmpty())
-        return;
-    dialogFolders::remember(dialogFolders::Kind::Export, folder, true);
-    reproducePaper(folder);
-}
-
 void MainWindow::reproducePaper(const QString& folder) {
     if (refuseWhileBusy(tr("paper's study")))
         return;
-    ReproducePaperRequest request = ReproducePaperRequest::paper(folder);
-    cancel_->setEnabled(true);
-    progress_->setRange(0, kProgressSteps);
-    progress_->setValue(0);
-    showStatus(tr("Reproducing the paper into %1…").arg(folder));
-    log_->info(status_->text());
-    reproduce_->start(std::move(request));
+    reproduce_->start(folder);
 }
 
-void MainWindow::wireReproducePaper() {
-    connect(reproduce_, &ReproducePaperJob::progress, this, [this](const QString& text, double fraction) {
-        progress_->setValue(int(std::lround(kProgressSteps * fraction)));
-        showStatus(tr("Reproducing the paper: %1").arg(text));
-    });
-    connect(reproduce_, &ReproducePaperJob::finished, this, [this](const QString& index) {
-        cancel_->setEnabled(false);
-        progress_->setValue(kProgressSteps);
-        showStatus(tr("Paper reproduced: the report is in %1").arg(index));
-        log_->info(status_->text());
-        if (openReport_)
-            openReport_(index);
-        else
-            QDesktopServices::openUrl(QUrl::fromLocalFile(QFileInfo(index).absolutePath()));
-        emit jobFinished();
-    });
-    connect(reproduce_, &ReproducePaperJob::failed, this, [this](const QString& message) {
-        cancel_->setEnabled(false);
-        showError(tr("Reproducing the paper failed: %1").arg(message));
-        emit jobFinished();
-    });
-    connect(reproduce_, &ReproducePaperJob::cancelled, this, [this] {
-        cancel_->setEnabled(false);
-        showStatus(tr("Reproducing the paper cancelled; the report was not written"));
-        log_->info(status_->text());
-        emit jobFinished();
-    });
+void MainWindow::setReportOpener(std::function<void(const QString&)> open) {
+    reproduce_->setReportOpener(std::move(open));
 }
+
+ReproducePaperJob* MainWindow::reproducePaperJob() const { return reproduce_->job(); }
 
 void MainWindow::learnMachineRate() {
     // The cache file (or KOOPMAN_FLOPS_RATE) answers at once; otherwise the quarter-second

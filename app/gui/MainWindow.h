@@ -20,6 +20,7 @@ class LogPanel;
 class ModelSetupPanel;
 class PlotsPanel;
 class PluginRegistry;
+class ReproducePaperAction;
 class ReproducePaperJob;
 class SerialPanel;
 class SessionPanel;
@@ -60,8 +61,8 @@ public:
     void setClosePrompt(ClosePrompt prompt) { closePrompt_ = std::move(prompt); }
     /// Replaces what opens the finished paper report (tests; null: QDesktopServices opens
     /// the report folder).
-    void setReportOpener(std::function<void(const QString& indexFile)> open) { openReport_ = std::move(open); }
-    [[nodiscard]] ReproducePaperJob* reproducePaperJob() const { return reproduce_; }
+    void setReportOpener(std::function<void(const QString& indexFile)> open);
+    [[nodiscard]] ReproducePaperJob* reproducePaperJob() const;
     /// Replaces the "Save workspace" file dialog the quit question's Save opens (tests).
     void setWorkspacePathPrompt(std::function<QString()> prompt) { workspacePathPrompt_ = std::move(prompt); }
 
@@ -109,8 +110,6 @@ private:
     void chooseExportEverything();
     void saveWorkspaceAs();
     void chooseWorkspace();
-    void chooseReproduceFolder();
-    void wireReproducePaper();
     void learnMachineRate();
 
     PluginRegistry& registry_;
@@ -135,8 +134,7 @@ private:
     bool resultsUnsaved_ = false;
     ClosePrompt closePrompt_;
     std::function<QString()> workspacePathPrompt_;
-    ReproducePaperJob* reproduce_;
-    std::function<void(const QString&)> openReport_;
+    ReproducePaperAction* reproduce_;
     JobSlot rateJob_; ///< measures the host's fit rate once, off the GUI thread
 };
 

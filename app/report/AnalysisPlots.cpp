@@ -64,6 +64,12 @@ std::string fileStem(const std::string& modelId) {
 
 void fillPolePlot(QCustomPlot* plot, const koopman::ModelAnalysis& a, const QString& title) {
     const auto rects = resetPlot(plot, title, 1);
+    // Short entries with small icons, two a row (set before the entries are added: the grid
+    // wraps as they come): the square plot beside the mode table is about 280 px wide on a
+    // 1366-pixel screen, where "unit circle", "eigenvalues (n)" and "outside the unit circle
+    // (n)" in one row were cut to "un / eigenv / outside the".
+    plot->legend->setIconSize(16, 10);
+    plot->legend->setWrap(2);
     QCPAxis* x = rects[0]->axis(QCPAxis::atBottom);
     QCPAxis* y = rects[0]->axis(QCPAxis::atLeft);
     x->setLabel(QStringLiteral("Re \u03bb"));
@@ -77,7 +83,7 @@ void fillPolePlot(QCustomPlot* plot, const koopman::ModelAnalysis& a, const QStr
     }
     circle->setData(t, cx, cy);
     circle->setPen(QPen(QColor(120, 120, 120), 1.0, Qt::DashLine));
-    circle->setName(QStringLiteral("unit circle"));
+    circle->setName(QStringLiteral("|\u03bb| = 1"));
     if (!a.hasStateMatrix) {
         centreText(plot, rects[0], QString::fromStdString(a.note));
         x->setRange(-1.2, 1.2);
@@ -99,10 +105,10 @@ void fillPolePlot(QCustomPlot* plot, const koopman::ModelAnalysis& a, const QStr
         g->setName(label);
         return g;
     };
-    scatter(inRe, inIm, lineColor(0), QStringLiteral("eigenvalues (%1)").arg(inRe.size()));
+    scatter(inRe, inIm, lineColor(0), QStringLiteral("|\u03bb| \u2264 1 (%1)").arg(inRe.size()));
     if (!outRe.isEmpty())
         scatter(outRe, outIm, QColor(200, 0, 0),
-                QStringLiteral("outside the unit circle (%1)").arg(outRe.size()));
+                QStringLiteral("|\u03bb| > 1 (%1)").arg(outRe.size()));
     const double r = std::max(1.1, a.spectralRadius * 1.1);
     x->setRange(-r, r);
     y->setRange(-r, r);

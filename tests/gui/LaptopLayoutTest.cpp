@@ -7,11 +7,15 @@
 // - the Session dock's runs table shows every column at its header's width;
 // - a long message does not resize the window;
 // - the export folder is remembered between runs (QSettings);
+// - the Analysis tab's pole plot keeps its whole legend and the mode table's headers are
+//   readable (each at least its text's width, the table scrolling when they do not fit);
 // and a screenshot of the whole window is written at that size.
 #include "gui/DialogFolders.h"
 #include "gui/MainWindow.h"
 #include "gui/Screenshots.h"
+#include "gui/panels/AnalysisPanel.h"
 #include "gui/panels/ModelSetupPanel.h"
+#include "gui/panels/PlotsPanel.h"
 #include "gui/panels/ResultsPanel.h"
 #include "gui/panels/SessionPanel.h"
 #include "registry/PluginRegistry.h"
@@ -25,6 +29,7 @@
 #include <QScrollBar>
 #include <QSignalSpy>
 #include <QStatusBar>
+#include <QTabWidget>
 #include <QTableView>
 #include <QTableWidget>
 #include <QTemporaryDir>
@@ -192,6 +197,74 @@ private slots:
         QVERIFY(kw::dialogFolders::startPath(Kind::Workspace) != dir.path());
         kw::dialogFolders::remember(Kind::Export, QString());
         QCOMPARE(kw::dialogFolders::startPath(Kind::Export), dir.path());
+    }
+
+    void theAnalysisTabIsReadable() {
+        // Under Xvfb at this size the pole plot's legend read "un / eigenv / outside the" (the
+        // KBM on Fourier features of degree 2: eigenvalues inside and outside the circle, so
+        // three entries) and the mode table's columns were clipped. The sweep kept no model of
+        // that cell (it diverged): selecting it refits it first.
+        kw::ResultsPanel* results = window_->resultsPanel();
+        int row = -1;
+        for (int r = 0; r < results->rowCount(); ++r) {
+            const kw::ResultEntry& e = results->entry(r);
+            if (e.cell && e.cell->basis == "fourier" && e.cell->model == "bilinear" &&
+                e.cell->degree == 2)
+                row = r;
+        }
+        QVERIFY(row >= 0);
+        kw::AnalysisPanel* analysis = window_->analysisPanel();
+        window_->plotsPanel()->tabs()->setCurrentWidget(analysis);
+        analysis->tabs()->setCurrentIndex(0);
+        results->selectRow(row);
+        QTRY_VERIFY_WITH_TIMEOUT(results->entry(row).outcome->model, 60000);
+        QTRY_VERIFY_WITH_TIMEOUT(analysis->subject() == results->entry(row).outcome.get(), 10000);
+        if (analysis->pending()) {
+            QSignalSpy shown(analysis, &kw::AnalysisPanel::analysisShown);
+            QVERIFY(shown.wait(60000));
+        }
+        QApplication::processEvents();
+        QCOMPARE(window_->size(), kLaptop);
+        QCustomPlot* poles = analysis->findChild<QCustomPlot*>(QStringLiteral("polePlot"));
+        QVERIFY(poles);
+        poles->replot();
+        QVERIFY(poles->legend->visible());
+        // The unit circle, the eigenvalues inside it and those outside (a grid of two
+        // columns: its cells may be empty).
+        int entries = 0;
+        for (int i = 0; i < poles->legend->itemCount(); ++i)
+            entries += poles->legend->item(i) != nullptr;
+        QCOMPARE(entries, 3);
+        QVERIFY2(poles->legend->outerRect().width() >= poles->legend->minimumOuterSizeHint().width(),
+                 qPrintable(QStringLiteral("legend %1 px of %2")
+                                .arg(poles->legend->outerRect().width())
+                                .arg(poles->legend->minimumOuterSizeHint().width())));
+        QVERIFY(poles->rect().contains(poles->legend->outerRect()));
+        // Every legend entry's text fits the entry.
+        for (int i = 0; i < poles->legend->itemCount(); ++i) {
+            auto* item = qobject_cast<QCPPlottableLegendItem*>(poles->legend->item(i));
+            if (!item)
+                continue;
+            const QFontMetrics metrics(item->font());
+            QVERIFY2(item->rect().width() >= metrics.horizontalAdvance(item->plottable()->name()),
+                     qPrintable(item->plottable()->name()));
+            QVERIFY(poles->rect().contains(item->rect()));
+        }
+        const QTableWidget* modes = analysis->modeTable();
+        QVERIFY(modes->rowCount() > 0);
+        const QHeaderView* header = modes->horizontalHeader();
+        const QFontMetrics metrics(header->font());
+        for (int c = 0; c < modes->columnCount(); ++c) {
+            const QString text = modes->horizontalHeaderItem(c)->text();
+            QVERIFY2(header->sectionSize(c) >= metrics.horizontalAdvance(text),
+                     qPrintable(QStringLiteral("column %1 (%2): %3 px").arg(c).arg(text).arg(header->sectionSize(c))));
+        }
+        // The columns fit the table, or the table scrolls to the ones that do not.
+        const int columns = header->length();
+        QVERIFY2(columns <= modes->viewport()->width() || modes->horizontalScrollBar()->maximum() > 0,
+                 qPrintable(QStringLiteral("%1 px of columns in %2 px").arg(columns).arg(modes->viewport()->width())));
+        QVERIFY(!visibleRect(modes).isEmpty());
+        window_->plotsPanel()->tabs()->setCurrentIndex(0);
     }
 
     void aScreenshotIsTakenAtTheLaptopSize() {

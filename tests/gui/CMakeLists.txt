@@ -44,3 +44,5 @@ kw_add_test(test_gui_reproduce_paper SOURCES ReproducePaperTest.cpp LIBS koopman
 add_dependencies(test_gui_reproduce_paper ${kw_plugin_targets})
 kw_add_test(test_gui_cell_refit SOURCES CellRefitTest.cpp LIBS koopman_gui TIMEOUT 600)
 add_dependencies(test_gui_cell_refit ${kw_plugin_targets})
+kw_add_test(test_gui_png_resolution SOURCES PngResolutionTest.cpp LIBS koopman_gui)
+add_dependencies(test_gui_png_resolution ${kw_plugin_targets})

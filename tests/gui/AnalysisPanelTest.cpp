@@ -10,7 +10,7 @@
 #include "gui/panels/SessionPanel.h"
 #include "registry/PluginRegistry.h"
 
-#include "TestSupport.h"
+#include "GuiFixture.h"
 
 #include <QLabel>
 #include <QSignalSpy>
@@ -18,15 +18,6 @@
 #include <QTableWidget>
 #include <QtTest>
 #include <qcustomplot.h>
-
-namespace {
-
-QString pendulum() {
-    return QString::fromStdString(
-        (kwtest::dataDir() / "conformance" / "pendulum-session").string());
-}
-
-} // namespace
 
 class AnalysisPanelTest : public QObject {
     Q_OBJECT
@@ -50,17 +41,12 @@ class AnalysisPanelTest : public QObject {
 
 private slots:
     void initTestCase() {
-        QStandardPaths::setTestModeEnabled(true);
-        registry_ =
-            std::make_unique<kw::PluginRegistry>(QStringList{QStringLiteral(KW_PLUGIN_DIR)});
-        registry_->load();
+        registry_ = kwtest::loadPlugins();
         if (!registry_->basis("monomial") || !registry_->model("linear") ||
             !registry_->model("nonlinear"))
             QSKIP("the monomial basis and the linear/nonlinear plugins are not built");
-        window_ = std::make_unique<kw::MainWindow>(*registry_);
-        window_->resize(1366, 768);
-        window_->show();
-        QVERIFY(window_->openPath(pendulum()));
+        window_ = kwtest::openWindow(*registry_);
+        QVERIFY(window_);
     }
 
     void klmIsAnalysedWhenTheTabIsShown() {

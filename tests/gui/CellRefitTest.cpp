@@ -12,7 +12,7 @@
 #include "registry/PluginRegistry.h"
 #include "report/TracePlot.h"
 
-#include "TestSupport.h"
+#include "GuiFixture.h"
 
 #include <QSignalSpy>
 #include <QtTest>
@@ -65,16 +65,9 @@ class CellRefitTest : public QObject {
 
 private slots:
     void initTestCase() {
-        QStandardPaths::setTestModeEnabled(true);
-        registry_ =
-            std::make_unique<kw::PluginRegistry>(QStringList{QStringLiteral(KW_PLUGIN_DIR)});
-        registry_->load();
-        window_ = std::make_unique<kw::MainWindow>(*registry_);
-        window_->resize(1366, 768);
-        window_->show();
-        QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
-        const auto pendulum = kwtest::dataDir() / "conformance" / "pendulum-session";
-        QVERIFY(window_->openPath(QString::fromStdString(pendulum.string())));
+        registry_ = kwtest::loadPlugins();
+        window_ = kwtest::openWindow(*registry_);
+        QVERIFY(window_);
         kw::ModelSetupPanel* setup = window_->modelSetupPanel();
         setup->setSweepBases({QStringLiteral("monomial")});
         setup->setSweepModels({QStringLiteral("linear")});

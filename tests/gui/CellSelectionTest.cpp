@@ -12,7 +12,7 @@
 #include "registry/PluginRegistry.h"
 #include "report/NrmseBarChart.h"
 
-#include "TestSupport.h"
+#include "GuiFixture.h"
 
 #include <QSignalSpy>
 #include <QTabWidget>
@@ -52,16 +52,9 @@ class CellSelectionTest : public QObject {
 
 private slots:
     void initTestCase() {
-        QStandardPaths::setTestModeEnabled(true);
-        registry_ =
-            std::make_unique<kw::PluginRegistry>(QStringList{QStringLiteral(KW_PLUGIN_DIR)});
-        registry_->load();
-        window_ = std::make_unique<kw::MainWindow>(*registry_);
-        window_->resize(1366, 768);
-        window_->show();
-        QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
-        const auto pendulum = kwtest::dataDir() / "conformance" / "pendulum-session";
-        QVERIFY(window_->openPath(QString::fromStdString(pendulum.string())));
+        registry_ = kwtest::loadPlugins();
+        window_ = kwtest::openWindow(*registry_);
+        QVERIFY(window_);
         kw::ModelSetupPanel* setup = window_->modelSetupPanel();
         setup->setSweepBases({QStringLiteral("monomial"), QStringLiteral("hermite")});
         setup->setSweepModels({QStringLiteral("linear"), QStringLiteral("nonlinear")});

@@ -14,7 +14,7 @@
 #include "koopman/evaluation/FitGuard.h"
 #include "registry/PluginRegistry.h"
 
-#include "TestSupport.h"
+#include "GuiFixture.h"
 
 #include <QAction>
 #include <QMenuBar>
@@ -23,11 +23,6 @@
 #include <QtTest>
 
 namespace {
-
-QString pendulum() {
-    return QString::fromStdString(
-        (kwtest::dataDir() / "conformance" / "pendulum-session").string());
-}
 
 QAction* runAction(const kw::MainWindow& window, const QString& text) {
     for (QAction* menu : window.menuBar()->actions())
@@ -56,15 +51,9 @@ class GuardFeedbackTest : public QObject {
 
 private slots:
     void initTestCase() {
-        QStandardPaths::setTestModeEnabled(true);
-        registry_ =
-            std::make_unique<kw::PluginRegistry>(QStringList{QStringLiteral(KW_PLUGIN_DIR)});
-        registry_->load();
-        window_ = std::make_unique<kw::MainWindow>(*registry_);
-        window_->resize(1366, 690);
-        window_->show();
-        QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
-        QVERIFY(window_->openPath(pendulum()));
+        registry_ = kwtest::loadPlugins();
+        window_ = kwtest::openWindow(*registry_, kwtest::pendulumSession(), QSize(1366, 690));
+        QVERIFY(window_);
     }
 
     void aRefusedFitCannotBeStarted() {

@@ -6,7 +6,7 @@
 #include "gui/panels/SessionPanel.h"
 #include "registry/PluginRegistry.h"
 
-#include "TestSupport.h"
+#include "GuiFixture.h"
 
 #include <QPushButton>
 #include <QtTest>
@@ -21,13 +21,9 @@ class GuardVerdictTest : public QObject {
 
 private slots:
     void initTestCase() {
-        QStandardPaths::setTestModeEnabled(true);
-        registry_ =
-            std::make_unique<kw::PluginRegistry>(QStringList{QStringLiteral(KW_PLUGIN_DIR)});
-        registry_->load();
-        window_ = std::make_unique<kw::MainWindow>(*registry_);
-        QVERIFY(window_->openPath(QString::fromStdString(
-            (kwtest::dataDir() / "conformance" / "pendulum-session").string())));
+        registry_ = kwtest::loadPlugins();
+        window_ = kwtest::openWindow(*registry_, kwtest::pendulumSession(), QSize()); // never shown
+        QVERIFY(window_);
     }
 
     void labelAndFitAgree_data() {

@@ -7,7 +7,7 @@
 #include "gui/plots/PlotExport.h"
 #include "registry/PluginRegistry.h"
 
-#include "TestSupport.h"
+#include "GuiFixture.h"
 
 #include <QAction>
 #include <QApplication>
@@ -74,17 +74,10 @@ class PngResolutionTest : public QObject {
 
 private slots:
     void initTestCase() {
-        QStandardPaths::setTestModeEnabled(true);
+        registry_ = kwtest::loadPlugins();
         QSettings().clear(); // 300 dpi offered first, as on a first start
-        registry_ =
-            std::make_unique<kw::PluginRegistry>(QStringList{QStringLiteral(KW_PLUGIN_DIR)});
-        registry_->load();
-        window_ = std::make_unique<kw::MainWindow>(*registry_);
-        window_->resize(1366, 690);
-        window_->show();
-        QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
-        const auto pendulum = kwtest::dataDir() / "conformance" / "pendulum-session";
-        QVERIFY(window_->openPath(QString::fromStdString(pendulum.string())));
+        window_ = kwtest::openWindow(*registry_, kwtest::pendulumSession(), QSize(1366, 690));
+        QVERIFY(window_);
         window_->plotsPanel()->tabs()->setCurrentIndex(1); // the modeling bar chart
         QApplication::processEvents();
     }

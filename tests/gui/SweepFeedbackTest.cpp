@@ -10,7 +10,7 @@
 #include "jobs/JobRunner.h"
 #include "registry/PluginRegistry.h"
 
-#include "TestSupport.h"
+#include "GuiFixture.h"
 
 #include <QProgressBar>
 #include <QSignalSpy>
@@ -20,11 +20,6 @@
 #include <map>
 
 namespace {
-
-QString pendulum() {
-    return QString::fromStdString(
-        (kwtest::dataDir() / "conformance" / "pendulum-session").string());
-}
 
 struct Seen {
     koopman::SweepStatus status;
@@ -42,10 +37,7 @@ class SweepFeedbackTest : public QObject {
 
 private slots:
     void initTestCase() {
-        QStandardPaths::setTestModeEnabled(true);
-        registry_ =
-            std::make_unique<kw::PluginRegistry>(QStringList{QStringLiteral(KW_PLUGIN_DIR)});
-        registry_->load();
+        registry_ = kwtest::loadPlugins();
     }
 
     void theLineReadsAsAPersonWouldSayIt() {
@@ -72,7 +64,7 @@ private slots:
 
     void aRealSweepNamesItsRunningCellAndWeighsWork() {
         kw::MainWindow window(*registry_);
-        QVERIFY(window.openPath(pendulum()));
+        QVERIFY(window.openPath(kwtest::pendulumSession()));
         kw::ModelSetupPanel* setup = window.modelSetupPanel();
         setup->setSweepBases({QStringLiteral("monomial")});
         setup->setSweepModels({QStringLiteral("linear")});

@@ -12,7 +12,7 @@
 #include "gui/panels/SessionPanel.h"
 #include "registry/PluginRegistry.h"
 
-#include "TestSupport.h"
+#include "GuiFixture.h"
 
 #include <QCheckBox>
 #include <QLineEdit>
@@ -32,11 +32,6 @@
 #include <sys/stat.h>
 
 namespace {
-
-QString pendulum() {
-    return QString::fromStdString(
-        (kwtest::dataDir() / "conformance" / "pendulum-session").string());
-}
 
 // The table as the user sees it: every cell of every row, in the shown (sorted) order.
 QStringList shownRows(const kw::ResultsPanel& results) {
@@ -121,16 +116,13 @@ class WorkspaceTest : public QObject {
 
 private slots:
     void initTestCase() {
-        QStandardPaths::setTestModeEnabled(true);
-        registry_ =
-            std::make_unique<kw::PluginRegistry>(QStringList{QStringLiteral(KW_PLUGIN_DIR)});
-        registry_->load();
+        registry_ = kwtest::loadPlugins();
     }
 
     void everyFieldSurvivesTheRoundTrip() {
         kw::MainWindow window(*registry_);
         const kw::MainWindow fresh(*registry_);
-        QVERIFY(window.openPath(pendulum()));
+        QVERIFY(window.openPath(kwtest::pendulumSession()));
 
         // Session: run-1 split at 900 instead of 1000, run-2 trains instead of testing.
         editRun(window.sessionPanel(), 0, int(koopman::RunRole::Split), 900);
@@ -272,7 +264,7 @@ private slots:
 
     void aFileThatIsNoWorkspaceSaysSo() {
         kw::MainWindow window(*registry_);
-        const QString session = pendulum() + QStringLiteral("/session.json");
+        const QString session = kwtest::pendulumSession() + QStringLiteral("/session.json");
         const QString error = window.openWorkspace(session);
         QVERIFY2(error.startsWith(session + QStringLiteral(" is not a Koopman workspace")),
                  qPrintable(error));
@@ -287,7 +279,7 @@ private slots:
 
     void aBadFieldIsNamed() {
         kw::MainWindow window(*registry_);
-        QVERIFY(window.openPath(pendulum()));
+        QVERIFY(window.openPath(kwtest::pendulumSession()));
         window.modelSetupPanel()->setModel(QStringLiteral("linear"));
         window.modelSetupPanel()->setBasis(QStringLiteral("monomial"));
         QTemporaryDir dir;
@@ -358,7 +350,7 @@ private slots:
     void anUnusableRunIsShownWithItsReason() {
         QTemporaryDir dir;
         const std::filesystem::path folder = dir.filePath(QStringLiteral("s")).toStdString();
-        std::filesystem::copy(pendulum().toStdString(), folder,
+        std::filesystem::copy(kwtest::pendulumSession().toStdString(), folder,
                               std::filesystem::copy_options::recursive);
         QFile json(QString::fromStdString((folder / "session.json").string()));
         QVERIFY(json.open(QIODevice::ReadOnly));

@@ -18,6 +18,7 @@ namespace {
 
 // MAT-file level 5 (MathWorks, "MAT-File Format", 2023): data types and array classes.
 constexpr std::uint32_t miINT8 = 1;
+constexpr std::uint32_t miINT32 = 5;
 constexpr std::uint32_t miMATRIX = 14;
 constexpr std::uint32_t miCOMPRESSED = 15;
 constexpr std::uint32_t mxCELL = 1;
@@ -92,9 +93,16 @@ public:
             for (std::uint64_t i = 0; i < count; ++i)
                 at = child(at, end, depth);
         } else if (cls == mxSTRUCT) {
-            const Tag nameLength = tagAt(rest, end);
-            const Tag names = tagAt(nameLength.next, end);
-            const std::uint32_t length = nameLength.size >= 4 ? u32(nameLength.data) : 0;
+            // libmatio reads the field-name length as two raw words, the type (low 16 bits)
+            // and the length, whether the element is written small or not, and the names'
+            // tag right after them: read it the same way, or a file whose length element is
+            // written long (a fuzz finding) has matio see fields this walk never checks.
+            if (rest + 8 > end)
+                fail("a struct without its field-name length");
+            if ((u32(rest) & 0xffffu) != miINT32)
+                return; // matio reads no fields ("Error getting fieldname size")
+            const std::uint32_t length = u32(rest + 4);
+            const Tag names = tagAt(rest + 8, end);
             const std::uint64_t fields = length > 0 ? names.size / length : 0;
             const std::uint64_t all = fields > 0 && count > (std::uint64_t(1) << 40) / fields
                                           ? (std::uint64_t(1) << 40)

@@ -112,6 +112,10 @@ void fillPolePlot(QCustomPlot* plot, const koopman::ModelAnalysis& a, const QStr
     const double r = std::max(1.1, a.spectralRadius * 1.1);
     x->setRange(-r, r);
     y->setRange(-r, r);
+    // Four ticks, not QCustomPlot's five: on the 280-pixel plot an unstable model's
+    // "-30 -20 -10 0 10 20 30" ran into one another; the unit circle keeps -1, 0 and 1.
+    x->ticker()->setTickCount(4);
+    y->ticker()->setTickCount(4);
 }
 
 void keepPolePlotSquare(QCustomPlot* plot) {

@@ -15,6 +15,8 @@
 #include <QDateTime>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
+#include <QFont>
+#include <QFontMetrics>
 #include <QGridLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -94,7 +96,7 @@ void SerialPanel::buildUi() {
     layout->setSpacing(3);
     layout->setContentsMargins(4, 4, 4, 4);
 
-    // One row that never changes: Start and Stop the same size in the same place.
+    // Rows that never change: Start and Stop the same size in the same place.
     auto* buttons = new QHBoxLayout;
     start_ = new QPushButton(tr("Start"), this);
     start_->setObjectName(QStringLiteral("serialStart"));
@@ -108,11 +110,17 @@ void SerialPanel::buildUi() {
     emergency_->setToolTip(tr("Send SAFE to the rig now: valves closed, chambers vented"));
     emergency_->setStyleSheet(QStringLiteral(
         "QPushButton { background: #c0392b; color: white; font-weight: bold; padding: 4px; }"));
-    emergency_->setMinimumWidth(emergency_->fontMetrics().horizontalAdvance(emergency_->text()) +
-                                16);
+    // Its text is drawn bold (the style sheet), so it is measured bold: measured in the
+    // normal font it was cut to ":MERGENCY STOP (Esc" in the 350-pixel dock of a laptop.
+    QFont bold = emergency_->font();
+    bold.setBold(true);
+    emergency_->setMinimumWidth(QFontMetrics(bold).horizontalAdvance(emergency_->text()) + 24);
+    // The emergency stop has the full width of its own row above Start and Stop: beside
+    // them it made the panel wider than the Serial dock at 1366 pixels.
+    layout->addWidget(emergency_);
     buttons->addWidget(start_);
     buttons->addWidget(stop_);
-    buttons->addWidget(emergency_, 1);
+    buttons->addStretch(1);
     layout->addLayout(buttons);
 
     const int line = fontMetrics().lineSpacing();

@@ -17,6 +17,8 @@
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QGroupBox>
+#include <QFont>
+#include <QFontMetrics>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
@@ -91,6 +93,27 @@ private slots:
         // Group titles speak the user's words, not the project's documents.
         for (QGroupBox* g : panel.findChildren<QGroupBox*>())
             QVERIFY2(!g->title().contains(QStringLiteral(".md")), qPrintable(g->title()));
+    }
+
+    void emergencyStopIsWholeInALaptopDock() {
+        // The Serial dock of a 1366-pixel screen is about 350 px wide. The emergency stop
+        // was measured in the normal font but drawn bold (cut to ":MERGENCY STOP (Esc"),
+        // and beside Start and Stop it made the panel wider than the dock.
+        kw::SerialPanel panel;
+        panel.resize(350, 420);
+        panel.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&panel));
+        QVERIFY2(panel.minimumSizeHint().width() <= 350,
+                 qPrintable(QString::number(panel.minimumSizeHint().width())));
+        QPushButton* stop = button(panel, "emergencyStop");
+        QFont bold = stop->font();
+        bold.setBold(true);
+        const int needed = QFontMetrics(bold).horizontalAdvance(stop->text());
+        QVERIFY2(needed + 8 <= stop->width(),
+                 qPrintable(QStringLiteral("%1 px of text in a %2 px button")
+                                .arg(needed)
+                                .arg(stop->width())));
+        QVERIFY(stop->geometry().right() < panel.width());
     }
 
     void nextRunNameCounts() {

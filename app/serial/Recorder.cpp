@@ -6,6 +6,7 @@
 
 #include <QDateTime>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -243,8 +244,18 @@ void Recorder::beginRun() {
         excitation_.emplace(lo, hi, plan_.transition, plan_.seed);
         const QString started =
             QDateTime::currentDateTimeUtc().toString(QStringLiteral("yyyy-MM-ddTHH:mm:ssZ"));
-        store_ = std::make_unique<koopman::RecordingStore>(
-            plan_.session, plan_.run, plan_.role, recordingSourceOf(rig_), started.toStdString());
+        // As the virtual rigs' sessions write it: one number when every channel shares it.
+        const auto levels = [](const std::vector<double>& v) {
+            const bool same = std::all_of(v.begin(), v.end(), [&](double x) { return x == v[0]; });
+            return same && !v.empty() ? nlohmann::json(v[0]) : nlohmann::json(v);
+        };
+        const nlohmann::json excitation = {{"lo", levels(lo)},
+                                           {"hi", levels(hi)},
+                                           {"transition", plan_.transition},
+                                           {"seed", plan_.seed}};
+        store_ = std::make_unique<koopman::RecordingStore>(plan_.session, plan_.run, plan_.role,
+                                                           recordingSourceOf(rig_),
+                                                           started.toStdString(), excitation);
     } catch (const std::exception& e) {
         endRun(false, e.what());
         return;

@@ -280,7 +280,8 @@ std::vector<std::string> checkRecordingTarget(const fs::path& folder,
 }
 
 RecordingStore::RecordingStore(const fs::path& folder, const std::string& run, RunRole role,
-                               const RecordingSource& source, const std::string& startedUtc)
+                               const RecordingSource& source, const std::string& startedUtc,
+                               const nlohmann::json& excitation)
     : folder_(folder), run_(run), rigLine_(source.rigLine), started_(startedUtc),
       inputs_(source.inputs.size()), outputs_(source.outputs.size()), aux_(source.aux.size()) {
     checkRecordingRunName(run);
@@ -417,6 +418,8 @@ RecordingStore::RecordingStore(const fs::path& folder, const std::string& run, R
         // The run is in session.json from the moment recording starts, marked incomplete.
         Run placed = entry_;
         placed.extra = nlohmann::json::object();
+        if (!excitation.is_null())
+            placed.extra["excitation"] = excitation;
         placed.extra["recording"] = {{"rig", rigLine_}, {"started", started_}, {"complete", false},
                                      {"received", 0},   {"dropped", 0},        {"duplicates", 0},
                                      {"malformed", 0},  {"on_disk", 0}};

@@ -86,9 +86,12 @@ public:
     /// session.json), checks that its channels and sample period are the source's, adds run
     /// `run` (file runs/<run>.csv, which must not exist yet) with `recording.complete: false`,
     /// writes session.json and the CSV header. Throws InputError naming the folder, run or
-    /// channel (and leaves no folder or file it made).
+    /// channel (and leaves no folder or file it made). `excitation`, when not null, is stored
+    /// as the run's `excitation` entry (the signal's lo, hi, transition and seed), so that the
+    /// run says how it was excited and each run of a session can be told apart.
     RecordingStore(const std::filesystem::path& folder, const std::string& run, RunRole role,
-                   const RecordingSource& source, const std::string& startedUtc);
+                   const RecordingSource& source, const std::string& startedUtc,
+                   const nlohmann::json& excitation = nullptr);
     ~RecordingStore();
     RecordingStore(const RecordingStore&) = delete;
     RecordingStore& operator=(const RecordingStore&) = delete;

@@ -163,9 +163,11 @@ void SessionPanel::chooseMat() {
 
 void SessionPanel::refreshTable() {
     const koopman::Session& s = *session_;
-    summary_->setText(tr("<b>%1</b> — %2 runs, Ts = %3 s<br>inputs: %4<br>outputs: %5")
-                          .arg(QString::fromStdString(s.name))
-                          .arg(s.runs.size())
+    // Non-breaking spaces keep "Ts = 0.1 s" on one line in a narrow dock.
+    const QString runs =
+        s.runs.size() == 1 ? tr("1 run") : tr("%1 runs").arg(s.runs.size());
+    summary_->setText(tr("<b>%1</b> — %2, Ts&nbsp;=&nbsp;%3&nbsp;s<br>inputs: %4<br>outputs: %5")
+                          .arg(QString::fromStdString(s.name), runs)
                           .arg(s.samplePeriod)
                           .arg(channelText(s.inputs), channelText(s.outputs)));
     runs_->setRowCount(int(s.runs.size()));

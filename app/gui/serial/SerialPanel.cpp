@@ -2,6 +2,8 @@
 
 #include "gui/plots/PlotStyle.h"
 #include "gui/panels/ElidedLabel.h"
+#include "gui/serial/LiveRunPlots.h"
+#include "gui/serial/RecordingFolder.h"
 #include "gui/serial/RigIdentityText.h"
 #include "gui/serial/RunNames.h"
 #include "koopman/data/RecordingStore.h"
@@ -13,6 +15,7 @@
 #include <QAbstractItemView>
 #include <QComboBox>
 #include <QDateTime>
+#include <QDir>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFont>
@@ -25,6 +28,7 @@
 #include <QPushButton>
 #include <QSettings>
 #include <QShortcut>
+#include <QStandardPaths>
 #include <QSpinBox>
 #include <QTabWidget>
 #include <QVBoxLayout>
@@ -40,26 +44,14 @@ namespace {
 const QString kVirtualPrefix = QStringLiteral("virtual:");
 const QString kPortKey = QStringLiteral("serial/port");
 
-QCustomPlot* makePlot(const QString& yLabel, QWidget* parent) {
-    auto* plot = new QCustomPlot(parent);
-    plot->setMinimumHeight(60);
-    plot->xAxis->setLabel(QObject::tr("t (s)"));
-    plot->yAxis->setLabel(yLabel);
-    return plot;
-}
-
-void ensureGraphs(QCustomPlot* plot, int count) {
-    while (plot->graphCount() < count) {
-        QCPGraph* g = plot->addGraph();
-        g->setPen(QPen(seriesColor(plot->graphCount() - 1), 1.5));
-    }
-}
-
-// A short axis label: the unit alone fits a plot 70 px high; what it is goes in the tooltip.
-QString unitLabel(const QString& what, const std::vector<koopman::protocol::ChannelLine>& list) {
-    if (list.empty())
-        return what;
-    return QString::fromStdString(list.front().unit);
+// The core's reason starts with the session.json it read; the panel shows the folder already.
+QString reasonWithoutPlace(const QString& reason) {
+    const QString marker = QStringLiteral("session.json: ");
+    const int at = reason.indexOf(marker);
+    QString rest = at >= 0 ? reason.mid(at + marker.size()) : reason;
+    if (!rest.isEmpty())
+        rest[0] = rest[0].toUpper();
+    return rest;
 }
 
 } // namespace
@@ -77,7 +69,7 @@ SerialPanel::SerialPanel(QWidget* parent) : QWidget(parent) {
     }
     replotTimer_.setInterval(100); // live plots redraw at most 10 times a second
     connect(&replotTimer_, &QTimer::timeout, this, &SerialPanel::replotLive);
-    resetInputGraphs(inputs_);
+    live_->resetInputs(inputs_);
     updatePreview();
     checkTarget();
 }
@@ -118,18 +110,23 @@ void SerialPanel::buildUi() {
     // The emergency stop has the full width of its own row above Start and Stop: beside
     // them it made the panel wider than the Serial dock at 1366 pixels.
     layout->addWidget(emergency_);
+    // Shown only when the session is not the rig's: one click to a folder made from the rig.
+    newSession_ = new QPushButton(tr("New session"), this);
+    newSession_->setObjectName(QStringLiteral("serialNewSession"));
+    newSession_->setToolTip(tr("Record into a new session folder beside this one, made from "
+                               "the rig's channels on the first run"));
+    newSession_->setVisible(false);
     buttons->addWidget(start_);
     buttons->addWidget(stop_);
     buttons->addStretch(1);
+    buttons->addWidget(newSession_);
     layout->addLayout(buttons);
 
     const int line = fontMetrics().lineSpacing();
-    blockerLabel_ = new QLabel(this);
+    // Two lines whatever the reason's length: the cure comes first, the details may end in
+    // "…" (all of it in the tooltip).
+    blockerLabel_ = new ElidedLabel(2, this);
     blockerLabel_->setObjectName(QStringLiteral("serialStartBlocker"));
-    blockerLabel_->setWordWrap(true);
-    blockerLabel_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
-    blockerLabel_->setFixedHeight(line * 2 + 2);
-    blockerLabel_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
     counters_ = new ElidedLabel(1, this);
     counters_->setObjectName(QStringLiteral("serialCounters"));
     status_ = new QLabel(this);
@@ -213,6 +210,9 @@ void SerialPanel::buildUi() {
     lo_ = spin(-1e6, 1e6, 51.2, 2, QString());
     hi_ = spin(-1e6, 1e6, 153.6, 2, QString());
     seed_ = new QSpinBox(excitation);
+    seed_->setObjectName(QStringLiteral("serialSeed"));
+    seed_->setToolTip(tr("Moves on by one after each complete run, so that runs in a row are "
+                         "different excitations"));
     seed_->setRange(0, INT_MAX);
     role_ = new QComboBox(excitation);
     role_->addItem(tr("train"));
@@ -238,30 +238,14 @@ void SerialPanel::buildUi() {
                                "from one level to the next"));
     grid->setColumnStretch(1, 1);
     grid->setColumnStretch(3, 1);
-    preview_ = makePlot(tr("planned duty"), excitation);
+    preview_ = makeSerialPlot(tr("planned duty"), excitation);
     preview_->setObjectName(QStringLiteral("excitationPreview"));
     grid->addWidget(preview_, 5, 0, 1, 4);
     grid->setRowStretch(5, 1);
     pages_->addTab(excitation, tr("Excitation"));
 
-    auto* live = new QWidget(pages_);
-    auto* liveLayout = new QVBoxLayout(live);
-    liveLayout->setContentsMargins(0, 2, 0, 0);
-    liveLayout->setSpacing(0);
-    inputsPlot_ = makePlot(tr("duty"), live);
-    inputsPlot_->setObjectName(QStringLiteral("liveDuties"));
-    inputsPlot_->setToolTip(
-        tr("Dashed: the planned excitation; solid: the duties the rig applied"));
-    pressuresPlot_ = makePlot(tr("pressure"), live);
-    pressuresPlot_->setObjectName(QStringLiteral("livePressures"));
-    outputsPlot_ = makePlot(tr("output"), live);
-    outputsPlot_->setObjectName(QStringLiteral("liveOutputs"));
-    for (QCustomPlot* p : {inputsPlot_, pressuresPlot_}) // one time axis label, at the bottom
-        p->xAxis->setLabel(QString());
-    liveLayout->addWidget(inputsPlot_, 1);
-    liveLayout->addWidget(pressuresPlot_, 1);
-    liveLayout->addWidget(outputsPlot_, 1);
-    pages_->addTab(live, tr("Live"));
+    live_ = new LiveRunPlots(pages_);
+    pages_->addTab(live_, tr("Live"));
 
     // Esc reaches the emergency stop from anywhere in the window.
     auto* esc = new QShortcut(QKeySequence(Qt::Key_Escape), this);
@@ -277,6 +261,7 @@ void SerialPanel::buildUi() {
         if (!dir.isEmpty())
             session_->setText(dir);
     });
+    connect(newSession_, &QPushButton::clicked, this, &SerialPanel::useNewSessionFolder);
     connect(session_, &QLineEdit::textChanged, this, &SerialPanel::checkTarget);
     connect(run_, &QLineEdit::textEdited, this, &SerialPanel::checkTarget);
     for (QDoubleSpinBox* s : {duration_, transition_, lo_, hi_})
@@ -346,43 +331,27 @@ koopman::Matrix SerialPanel::previewExcitation() const {
     return e.sample(samples, samplePeriod_);
 }
 
-void SerialPanel::resetInputGraphs(int channels) {
-    // Graphs 0…m-1: the planned excitation (dashed); m…2m-1: the duties the rig applied.
-    inputsPlot_->clearGraphs();
-    preview_->clearGraphs();
-    for (int c = 0; c < channels; ++c) {
-        QPen pen(seriesColor(c).lighter(140), 1.2, Qt::DashLine);
-        inputsPlot_->addGraph()->setPen(pen);
-    }
-    for (int c = 0; c < channels; ++c)
-        inputsPlot_->addGraph()->setPen(QPen(seriesColor(c), 1.5));
-}
-
 void SerialPanel::updatePreview() {
     const koopman::Matrix u = previewExcitation();
-    const int m = inputsPlot_->graphCount() / 2;
-    ensureGraphs(preview_, m);
-    for (int c = 0; c < m; ++c) {
+    ensureSerialGraphs(preview_, inputs_);
+    for (int c = 0; c < inputs_; ++c) {
         QVector<double> t, v;
         for (koopman::Index k = 0; k < u.rows() && c < u.cols(); ++k) {
             t.push_back(static_cast<double>(k) * samplePeriod_);
             v.push_back(u(k, c));
         }
         preview_->graph(c)->setData(t, v, true);
-        inputsPlot_->graph(c)->setData(t, v, true);
     }
     preview_->rescaleAxes();
     preview_->replot();
-    if (!recording_) {
-        inputsPlot_->rescaleAxes();
-        inputsPlot_->replot();
-    }
+    live_->showPlan(u, samplePeriod_, !recording_);
 }
 
 void SerialPanel::checkTarget() {
     const QString folder = session_->text().trimmed();
     sessionRuns_.clear();
     QString why;
+    bool misfit = false;
     if (folder.isEmpty()) {
         why = tr("Choose a session folder to record into.");
     } else if (identified_) {
@@ -391,11 +360,13 @@ void SerialPanel::checkTarget() {
                      folder.toStdString(), kw::serial::recordingSourceOf(rig_)))
                 sessionRuns_ << QString::fromStdString(r);
         } catch (const std::exception& e) {
-            why = tr("This session does not fit the rig, so nothing is recorded: %1. Choose "
-                     "another session folder (a new folder is created from the rig).")
-                      .arg(QString::fromUtf8(e.what()));
+            misfit = true;
+            why = tr("This session does not fit the rig: press New session to record into a "
+                     "folder made from the rig. %1.")
+                      .arg(reasonWithoutPlace(QString::fromUtf8(e.what())));
         }
     }
+    newSession_->setVisible(misfit);
     if (why.isEmpty() && !recording_) {
         // Propose the next free name: rec-01 taken → rec-02, and so on.
         const QString proposed = nextFreeRunName(run_->text().trimmed(), sessionRuns_, folder);
@@ -409,19 +380,37 @@ void SerialPanel::checkTarget() {
     }
     blocker_ = why;
     if (!identified_ && why.isEmpty())
-        blockerLabel_->setText(tr("Connect a rig to record."));
+        blockerLabel_->setFullText(tr("Connect a rig to record."));
     else if (why.isEmpty())
-        blockerLabel_->setText(tr("Start records %1: %2 samples (%3 s) into %4.")
-                                   .arg(run_->text())
-                                   .arg(previewExcitation().rows())
-                                   .arg(duration_->value())
-                                   .arg(folder));
+        blockerLabel_->setFullText(tr("Start records %1: %2 samples (%3 s) into %4.")
+                                       .arg(run_->text())
+                                       .arg(previewExcitation().rows())
+                                       .arg(duration_->value())
+                                       .arg(folder));
     else
-        blockerLabel_->setText(why);
-    blockerLabel_->setToolTip(blockerLabel_->text());
+        blockerLabel_->setFullText(why);
     blockerLabel_->setStyleSheet(why.isEmpty() ? QString()
                                                : QStringLiteral("QLabel { color: #a04000; }"));
     updateButtons();
+}
+
+void SerialPanel::useNewSessionFolder() {
+    const QString fallback =
+        QDir(QStandardPaths::writableLocation(QStandardPaths::DocumentsLocation))
+            .filePath(QStringLiteral("Koopman Workbench"));
+    const auto source = kw::serial::recordingSourceOf(rig_);
+    const QString folder = proposeRecordingFolder(
+        session_->text().trimmed(), QString::fromStdString(rig_.identity.name), fallback,
+        [&source](const QString& candidate) {
+            try {
+                (void)koopman::checkRecordingTarget(candidate.toStdString(), source);
+                return true;
+            } catch (const std::exception&) {
+                return false;
+            }
+        });
+    emit message(tr("serial: recording into %1 (the open session is not the rig's)").arg(folder));
+    setSessionFolder(folder);
 }
 
 void SerialPanel::showStatus(const QString& text, bool alarm) {
@@ -510,23 +499,9 @@ void SerialPanel::onIdentified() {
         lo_->setValue(rig_.inputs.front().min);
         hi_->setValue(rig_.inputs.front().max);
     }
-    inputsPlot_->yAxis->setLabel(unitLabel(tr("duty"), rig_.inputs));
     preview_->yAxis->setLabel(unitLabel(tr("duty"), rig_.inputs));
-    pressuresPlot_->yAxis->setLabel(unitLabel(tr("pressure"), rig_.pressures));
-    outputsPlot_->yAxis->setLabel(unitLabel(tr("output"), rig_.outputs));
-    const auto names = [](const std::vector<koopman::protocol::ChannelLine>& list) {
-        QStringList n;
-        for (const auto& c : list)
-            n << QStringLiteral("%1 [%2]").arg(QString::fromStdString(c.name),
-                                               QString::fromStdString(c.unit));
-        return n.join(QStringLiteral(", "));
-    };
-    inputsPlot_->setToolTip(
-        tr("Duties %1 — dashed: planned, solid: applied by the rig").arg(names(rig_.inputs)));
-    pressuresPlot_->setToolTip(tr("Pressures %1").arg(names(rig_.pressures)));
-    outputsPlot_->setToolTip(tr("Outputs %1").arg(names(rig_.outputs)));
+    live_->setChannels(rig_);
     QSettings().setValue(kPortKey, portPath()); // remembered: next time it is preselected
-    resetInputGraphs(inputs_);
     updatePreview();
     showStatus(tr("Connected to %1.").arg(connectedPath_));
     emit message(tr("serial: connected to %1 on %2")
@@ -545,10 +520,7 @@ void SerialPanel::startRecording() {
     checkTarget();
     if (!recorder_ || !ready_ || recording_ || !blocker_.isEmpty())
         return;
-    for (QCustomPlot* p : {pressuresPlot_, outputsPlot_})
-        p->clearGraphs();
-    for (int c = inputs_; c < inputsPlot_->graphCount(); ++c)
-        inputsPlot_->graph(c)->data()->clear();
+    live_->startRun();
     const kw::serial::RecordingPlan plan = currentPlan();
     QMetaObject::invokeMethod(recorder_, [r = recorder_, plan] {
         r->setPlan(plan);
@@ -558,7 +530,7 @@ void SerialPanel::startRecording() {
     ready_ = false;
     elapsed_.start();
     replotTimer_.start();
-    pages_->setCurrentIndex(pages_->indexOf(inputsPlot_->parentWidget())); // watch it live
+    pages_->setCurrentIndex(pages_->indexOf(live_)); // watch it live
     showStatus(tr("Recording %1 …").arg(run_->text()));
     onProgress(0, 0, 0, 0, static_cast<qulonglong>(previewExcitation().rows()));
     updateButtons();
@@ -606,25 +578,11 @@ void SerialPanel::onSafeReported(bool acknowledged) {
 
 void SerialPanel::onSample(qulonglong, double t, const QVector<double>& duties,
                            const QVector<double>& pressures, const QVector<double>& outputs) {
-    for (int i = 0; i < duties.size() && inputs_ + i < inputsPlot_->graphCount(); ++i)
-        inputsPlot_->graph(inputs_ + i)->addData(t, duties[i]);
-    const auto add = [t](QCustomPlot* plot, const QVector<double>& values) {
-        ensureGraphs(plot, static_cast<int>(values.size()));
-        for (int i = 0; i < values.size(); ++i)
-            plot->graph(i)->addData(t, values[i]);
-    };
-    add(pressuresPlot_, pressures);
-    add(outputsPlot_, outputs);
+    live_->addSample(t, duties, pressures, outputs);
 }
 
 void SerialPanel::replotLive() {
-    // Time runs over the whole planned run: the plots grow to the right, never rescale in x.
-    const double end = std::max(duration_->value(), samplePeriod_);
-    for (QCustomPlot* p : {inputsPlot_, pressuresPlot_, outputsPlot_}) {
-        p->rescaleAxes();
-        p->xAxis->setRange(0.0, end);
-        p->replot(QCustomPlot::rpQueuedReplot);
-    }
+    live_->replot(std::max(duration_->value(), samplePeriod_));
 }
 
 void SerialPanel::onProgress(qulonglong received, qulonglong dropped, qulonglong duplicates,
@@ -665,6 +623,9 @@ void SerialPanel::onRunFinished(const kw::serial::RecordingOutcome& outcome) {
                    : outcome.runCreated ? tr("Run %1 ended incomplete (kept): %2").arg(run, reason)
                                         : tr("Run %1 not recorded: %2").arg(run, reason));
     emit message(tr("serial: %1: %2").arg(run, reason));
+    // The next run is another excitation (the same seed would repeat this one exactly).
+    if (outcome.complete && seed_->value() < seed_->maximum())
+        seed_->setValue(seed_->value() + 1);
     if (outcome.runCreated)
         emit runRecorded(session_->text(), run, outcome.complete);
     checkTarget(); // the run is in the session now: the next free name

@@ -40,6 +40,7 @@ class VirtualRigThread;
 namespace kw {
 
 class ElidedLabel;
+class LiveRunPlots;
 
 /// @brief A QWidget the main window docks ("Serial").
 class SerialPanel : public QWidget {
@@ -91,8 +92,9 @@ private:
     /// Re-reads the session (its runs, whether it fits the rig), proposes a free run name and
     /// decides whether Start is offered.
     void checkTarget();
+    /// Points the session field at a new folder beside the open one, named after the rig.
+    void useNewSessionFolder();
     void showStatus(const QString& text, bool alarm = false);
-    void resetInputGraphs(int channels);
     void updatePreview();
     void updateButtons();
     void replotLive();
@@ -117,10 +119,9 @@ private:
     QPushButton* emergency_ = nullptr;
     QTabWidget* pages_ = nullptr;       ///< Rig, Excitation, Live
     QCustomPlot* preview_ = nullptr;    ///< the planned excitation (Excitation page)
-    QCustomPlot* inputsPlot_ = nullptr; ///< the preview (dashed) under the live duties
-    QCustomPlot* pressuresPlot_ = nullptr;
-    QCustomPlot* outputsPlot_ = nullptr;
-    QLabel* blockerLabel_ = nullptr;
+    LiveRunPlots* live_ = nullptr;      ///< the Live page
+    QPushButton* newSession_ = nullptr; ///< offered when the session is not the rig's
+    ElidedLabel* blockerLabel_ = nullptr;
     ElidedLabel* counters_ = nullptr;
     QLabel* status_ = nullptr;
 

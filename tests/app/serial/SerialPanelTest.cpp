@@ -6,6 +6,7 @@
 #include "RigHarness.h"
 
 #include "gui/MainWindow.h"
+#include "gui/serial/RecordingFolder.h"
 #include "gui/serial/RunNames.h"
 #include "gui/serial/SerialPanel.h"
 #include "koopman/data/SessionIo.h"
@@ -31,6 +32,8 @@
 #include <qcustomplot.h>
 
 #include <fstream>
+
+#include <unistd.h>
 
 namespace {
 
@@ -132,6 +135,45 @@ private slots:
                  QStringLiteral("arm-02"));
     }
 
+    void proposedRecordingFolderIsBesideTheSessionAndNeverAMisfit() {
+        QTemporaryDir dir;
+        const QString demo = dir.filePath(QStringLiteral("demo"));
+        QVERIFY(QDir().mkpath(demo));
+        const auto none = [](const QString&) { return false; };
+        const auto all = [](const QString&) { return true; };
+        // Beside the open session, named after the rig.
+        QCOMPARE(kw::proposeRecordingFolder(demo, QStringLiteral("soft2d"), QStringLiteral("/fb"),
+                                            none),
+                 dir.filePath(QStringLiteral("soft2d-recordings")));
+        // An existing folder that is not the rig's is skipped; one that is, is reused.
+        QVERIFY(QDir().mkpath(dir.filePath(QStringLiteral("soft2d-recordings"))));
+        QCOMPARE(kw::proposeRecordingFolder(demo, QStringLiteral("soft2d"), QStringLiteral("/fb"),
+                                            none),
+                 dir.filePath(QStringLiteral("soft2d-recordings-2")));
+        QCOMPARE(kw::proposeRecordingFolder(demo, QStringLiteral("soft2d"), QStringLiteral("/fb"),
+                                            all),
+                 dir.filePath(QStringLiteral("soft2d-recordings")));
+        // A rig name that is no file name is made one.
+        QCOMPARE(kw::rigFolderStem(QStringLiteral("arm #2/b")), QStringLiteral("arm--2-b"));
+        QCOMPARE(kw::rigFolderStem(QString()), QStringLiteral("rig"));
+        // No open session, or one in a folder nobody may write (an installed demo): the
+        // fallback folder.
+        QCOMPARE(kw::proposeRecordingFolder(QString(), QStringLiteral("soft3d"),
+                                            dir.filePath(QStringLiteral("fb")), none),
+                 dir.filePath(QStringLiteral("fb/soft3d-recordings")));
+        if (geteuid() != 0) { // root writes anywhere: the permission check needs a user
+            const QString locked = dir.filePath(QStringLiteral("locked"));
+            QVERIFY(QDir().mkpath(locked + QStringLiteral("/demo")));
+            QFile(locked).setPermissions(QFileDevice::ReadOwner | QFileDevice::ExeOwner);
+            QCOMPARE(kw::proposeRecordingFolder(locked + QStringLiteral("/demo"),
+                                                QStringLiteral("soft3d"),
+                                                dir.filePath(QStringLiteral("fb")), none),
+                     dir.filePath(QStringLiteral("fb/soft3d-recordings")));
+            QFile(locked).setPermissions(QFileDevice::ReadOwner | QFileDevice::WriteOwner |
+                                         QFileDevice::ExeOwner);
+        }
+    }
+
     void listsVirtualRigPtysAndRemembersThePort() {
         kw::serial::VirtualRigOptions options;
         options.speed = 20;
@@ -228,6 +270,16 @@ private slots:
         QCOMPARE(count(rig.log(), "rx", koopman::protocol::MessageKind::Start), std::size_t(0));
         QCOMPARE(count(rig.log(), "rx", koopman::protocol::MessageKind::Update), std::size_t(0));
         QVERIFY(panel.isConnected());
+        // The cure is one click away: New session points at a folder beside this one, named
+        // after the rig, and Start is offered.
+        QPushButton* fresh = button(panel, "serialNewSession");
+        QVERIFY(fresh->isVisibleTo(&panel));
+        QTest::mouseClick(fresh, Qt::LeftButton);
+        const QString proposed = dir.filePath(QStringLiteral("soft3d-virtual-recordings")); // RIG name=
+        QCOMPARE(panel.findChild<QLineEdit*>(QStringLiteral("serialSession"))->text(), proposed);
+        QVERIFY2(panel.startBlocker().isEmpty(), qPrintable(panel.startBlocker()));
+        QVERIFY(!fresh->isVisibleTo(&panel));
+        QTRY_VERIFY(button(panel, "serialStart")->isEnabled());
         // A new folder fits any rig: Start is offered.
         panel.setSessionFolder(dir.filePath(QStringLiteral("soft3d-session")));
         QVERIFY(panel.startBlocker().isEmpty());
@@ -300,7 +352,11 @@ private slots:
             QCOMPARE(rec["received"].get<int>(), 20);
             QCOMPARE(rec["dropped"].get<int>(), 0);
             QCOMPARE(s.runs[r].t(19), 1.9); // k = 0 … 19 of each run's own clock
+            // Each run its own excitation: the seed moves on after a complete run.
+            QCOMPARE(json["runs"][r]["excitation"]["seed"].get<int>(), r);
         }
+        QVERIFY(s.runs[0].u != s.runs[1].u);
+        QCOMPARE(panel.findChild<QSpinBox*>(QStringLiteral("serialSeed"))->value(), 2);
     }
 
     void emergencyStopSaysWhatHappenedInRed() {

@@ -68,14 +68,8 @@ private slots:
         registry_ = kwtest::loadPlugins();
         window_ = kwtest::openWindow(*registry_);
         QVERIFY(window_);
-        kw::ModelSetupPanel* setup = window_->modelSetupPanel();
-        setup->setSweepBases({QStringLiteral("monomial")});
-        setup->setSweepModels({QStringLiteral("linear")});
-        setup->setSweepDegrees(1, 3);
-        QSignalSpy done(window_.get(), &kw::MainWindow::jobFinished);
-        window_->runSweep();
-        QVERIFY(done.wait(300000));
-        QVERIFY(results()->lastSweep());
+        QVERIFY(kwtest::runSweep(*window_, {QStringLiteral("monomial")},
+                                 {QStringLiteral("linear")}, 1, 3));
         if (plots()->tracesPending())
             QVERIFY(waitForTraces());
         QVERIFY(refitter());

@@ -55,14 +55,8 @@ private slots:
         registry_ = kwtest::loadPlugins();
         window_ = kwtest::openWindow(*registry_);
         QVERIFY(window_);
-        kw::ModelSetupPanel* setup = window_->modelSetupPanel();
-        setup->setSweepBases({QStringLiteral("monomial"), QStringLiteral("hermite")});
-        setup->setSweepModels({QStringLiteral("linear"), QStringLiteral("nonlinear")});
-        setup->setSweepDegrees(1, 2);
-        QSignalSpy done(window_.get(), &kw::MainWindow::jobFinished);
-        window_->runSweep();
-        QVERIFY(done.wait(300000));
-        QVERIFY(results()->lastSweep());
+        QVERIFY(kwtest::runSweep(*window_, {QStringLiteral("monomial"), QStringLiteral("hermite")},
+                                 {QStringLiteral("linear"), QStringLiteral("nonlinear")}, 1, 2));
         QVERIFY(twoBestRows().size() == 2);
         if (plots()->tracesPending())
             QVERIFY(waitForTraces());

@@ -20,6 +20,7 @@
 #include "gui/panels/SessionPanel.h"
 #include "registry/PluginRegistry.h"
 
+#include "GuiFixture.h"
 #include "TestSupport.h"
 
 #include <QDockWidget>
@@ -69,13 +70,8 @@ private slots:
         QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
         QVERIFY(window_->openPath(QStringLiteral(KW_DEMO_SESSION)));
         QApplication::processEvents();
-        kw::ModelSetupPanel* setup = window_->modelSetupPanel();
-        setup->setSweepBases({QStringLiteral("monomial"), QStringLiteral("fourier")});
-        setup->setSweepModels({QStringLiteral("linear"), QStringLiteral("bilinear")});
-        setup->setSweepDegrees(1, 2);
-        QSignalSpy finished(window_.get(), &kw::MainWindow::jobFinished);
-        window_->runSweep();
-        QVERIFY(finished.wait(300000));
+        QVERIFY(kwtest::runSweep(*window_, {QStringLiteral("monomial"), QStringLiteral("fourier")},
+                                 {QStringLiteral("linear"), QStringLiteral("bilinear")}, 1, 2));
         QCOMPARE(window_->resultsPanel()->rowCount(), 9); // 2 × 2 × 2 cells and the SSM
         QApplication::processEvents();
     }

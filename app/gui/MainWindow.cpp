@@ -334,7 +334,7 @@ void MainWindow::createMenus() {
 }
 
 bool MainWindow::openPath(const QString& path) {
-    if (path.endsWith(QStringLiteral(".kwworkspace")) || path.endsWith(QStringLiteral(".workspace.json"))) {
+    if (path.endsWith(QStringLiteral(".kwworkspace")) || workspace::looksLikeWorkspace(path)) {
         const QString error = openWorkspace(path);
         if (!error.isEmpty())
             showError(error);
@@ -509,10 +509,11 @@ void MainWindow::closeEvent(QCloseEvent* event) {
     if (answer == QMessageBox::Save) {
         const QString path = workspacePathPrompt_
                                  ? workspacePathPrompt_()
-                                 : QFileDialog::getSaveFileName(this, tr("Save workspace"),
-                                                                dialogFolders::startPath(dialogFolders::Kind::Workspace,
-                                                                                         QStringLiteral("study.kwworkspace")),
-                                                                tr("Workspace (*.kwworkspace)"));
+                                 : workspace::withSuffix(QFileDialog::getSaveFileName(
+                                       this, tr("Save workspace"),
+                                       dialogFolders::startPath(dialogFolders::Kind::Workspace,
+                                                                QStringLiteral("study.kwworkspace")),
+                                       tr("Workspace (*.kwworkspace)")));
         dialogFolders::remember(dialogFolders::Kind::Workspace, path);
         if (path.isEmpty()) {
             event->ignore();
@@ -662,9 +663,9 @@ void MainWindow::chooseExportEverything() {
 }
 
 void MainWindow::saveWorkspaceAs() {
-    const QString path = QFileDialog::getSaveFileName(
+    const QString path = workspace::withSuffix(QFileDialog::getSaveFileName(
         this, tr("Save workspace"), dialogFolders::startPath(dialogFolders::Kind::Workspace, QStringLiteral("study.kwworkspace")),
-        tr("Workspace (*.kwworkspace)"));
+        tr("Workspace (*.kwworkspace)")));
     if (path.isEmpty())
         return;
     dialogFolders::remember(dialogFolders::Kind::Workspace, path);

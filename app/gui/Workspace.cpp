@@ -4,6 +4,8 @@
 #include "koopman/data/SafeInput.h"
 #include "koopman/data/SessionIo.h"
 
+#include <QFile>
+#include <QFileInfo>
 #include <QObject>
 
 namespace kw::workspace {
@@ -94,6 +96,23 @@ QString write(const WorkspaceState& state, const QString& path) {
         return QString::fromStdString(e.what());
     }
     return {};
+}
+
+bool looksLikeWorkspace(const QString& path) {
+    const QFileInfo info(path);
+    if (!info.isFile() || info.size() > qint64(koopman::kMaxDocumentBytes))
+        return false;
+    QFile file(path);
+    if (!file.open(QIODevice::ReadOnly))
+        return false;
+    // write() puts "format" first; 4 KiB leaves room for a hand-edited file's indentation.
+    return file.read(4096).contains("\"koopman-workspace\"");
+}
+
+QString withSuffix(const QString& path) {
+    if (path.isEmpty() || !QFileInfo(path).suffix().isEmpty())
+        return path;
+    return path + QStringLiteral(".kwworkspace");
 }
 
 QString read(const QString& path, WorkspaceState& state) {

@@ -30,5 +30,13 @@ constexpr int kVersion = 2;
 /// null part is left as it is).
 [[nodiscard]] QString read(const QString& path, WorkspaceState& state);
 
+/// True when `path` is a regular file that names itself a workspace near its start (its
+/// "format" field), whatever its file name ends in: a workspace saved as "study.json" or
+/// "walk.ws" opens as one from the command line and Recent.
+[[nodiscard]] bool looksLikeWorkspace(const QString& path);
+/// `path` with ".kwworkspace" added when it has no suffix at all ("" stays ""), so that a
+/// name typed without one is found again by the Open dialog's filter.
+[[nodiscard]] QString withSuffix(const QString& path);
+
 } // namespace workspace
 } // namespace kw

@@ -4,6 +4,7 @@
 // model), the sweep grid, the results table row by row with its best marks, its sort and
 // selection, and the plots' tab and toggles. A file that is no workspace says so.
 #include "gui/MainWindow.h"
+#include "gui/Workspace.h"
 #include "gui/panels/ModelSetupPanel.h"
 #include "gui/panels/ParameterForm.h"
 #include "gui/panels/ParameterWidgets.h"
@@ -173,10 +174,16 @@ private slots:
         QVERIFY(baseline);
         baseline->setChecked(false); // after the sweep: its results keep their baselines
 
-        // Sorted by prediction NRMSE, largest first; the third row shown selected.
+        // Sorted by prediction NRMSE, largest first; the third and fifth rows shown selected
+        // (two cells compared, as a user ctrl+clicks them).
         results->view()->sortByColumn(kw::ResultsPanel::Prediction, Qt::DescendingOrder);
         results->view()->selectRow(2);
+        results->view()->selectionModel()->select(
+            results->view()->model()->index(4, 0),
+            QItemSelectionModel::Select | QItemSelectionModel::Rows);
         QVERIFY(results->selected());
+        QCOMPARE(results->selectedEntries().size(), std::size_t(2));
+        QVERIFY(results->state()["selected"].is_array());
         // Plots: the prediction bars' tab, modeling traces, residuals.
         window.plotsPanel()->tabs()->setCurrentIndex(2);
         window.plotsPanel()->setTraceRole(koopman::PartRole::Train);
@@ -252,6 +259,7 @@ private slots:
         QCOMPARE(reopened.resultsPanel()->view()->horizontalHeader()->sortIndicatorOrder(),
                  Qt::DescendingOrder);
         QCOMPARE(reopened.resultsPanel()->state()["selected"], results->state()["selected"]);
+        QCOMPARE(reopened.resultsPanel()->selectedEntries().size(), std::size_t(2));
         QVERIFY(reopened.resultsPanel()->lastSweep());
         QCOMPARE(reopened.resultsPanel()->lastSweep()->toJson(), results->lastSweep()->toJson());
 
@@ -275,6 +283,36 @@ private slots:
         QVERIFY2(notJson.contains(QStringLiteral("is not a Koopman workspace (it is not JSON)")),
                  qPrintable(notJson));
         QVERIFY(!window.sessionPanel()->hasSession());
+    }
+
+    // Under Xvfb a workspace saved as "walk.kwspace" did not open from the command line
+    // ("not a session"): a workspace is known by its content, not by its name.
+    void aWorkspaceOpensWhateverItsNameEndsIn() {
+        QTemporaryDir dir;
+        const QString saved = dir.filePath(QStringLiteral("walk.kwspace"));
+        {
+            kw::MainWindow window(*registry_);
+            QVERIFY(window.openPath(kwtest::pendulumSession()));
+            QCOMPARE(window.saveWorkspace(saved), QString());
+        }
+        QVERIFY(QFile::copy(saved, dir.filePath(QStringLiteral("study.json"))));
+        for (const QString& path : {saved, dir.filePath(QStringLiteral("study.json"))}) {
+            kw::MainWindow window(*registry_);
+            QVERIFY2(window.openPath(path), qPrintable(path));
+            QVERIFY(window.sessionPanel()->hasSession());
+            QCOMPARE(QString::fromStdString(window.sessionPanel()->session().name),
+                     QStringLiteral("pendulum-conformance"));
+        }
+        QVERIFY(kw::workspace::looksLikeWorkspace(saved));
+        QVERIFY(!kw::workspace::looksLikeWorkspace(kwtest::pendulumSession() +
+                                                  QStringLiteral("/session.json")));
+        QVERIFY(!kw::workspace::looksLikeWorkspace(kwtest::pendulumSession())); // a folder
+        // A name typed without a suffix gets the one the Open dialog filters on.
+        QCOMPARE(kw::workspace::withSuffix(QStringLiteral("/a/study")),
+                 QStringLiteral("/a/study.kwworkspace"));
+        QCOMPARE(kw::workspace::withSuffix(QStringLiteral("/a/study.json")),
+                 QStringLiteral("/a/study.json"));
+        QCOMPARE(kw::workspace::withSuffix(QString()), QString());
     }
 
     void aBadFieldIsNamed() {

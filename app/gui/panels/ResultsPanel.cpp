@@ -305,6 +305,18 @@ void ResultsPanel::selectRows(const std::vector<int>& modelRows) {
 
 namespace kw {
 
+// The selected rows in the model's order: a number for one row, a list when several are
+// compared, null for none.
+nlohmann::json ResultsPanel::selectionJson(const QModelIndexList& selected) const {
+    std::vector<int> rows;
+    for (const QModelIndex& index : selected)
+        rows.push_back(proxy_->mapToSource(index).row());
+    std::sort(rows.begin(), rows.end());
+    if (rows.empty())
+        return nullptr;
+    return rows.size() == 1 ? nlohmann::json(rows.front()) : nlohmann::json(rows);
+}
+
 nlohmann::json ResultsPanel::state() const {
     nlohmann::json rows = nlohmann::json::array();
     for (const ResultEntry& e : entries_) {
@@ -320,9 +332,7 @@ nlohmann::json ResultsPanel::state() const {
     const int sortColumn = view_->horizontalHeader()->sortIndicatorSection();
     return {{"rows", std::move(rows)},
             {"sweep", sweep_ ? sweep_->toJson() : nlohmann::json(nullptr)},
-            {"selected", selected.isEmpty()
-                             ? nlohmann::json(nullptr)
-                             : nlohmann::json(proxy_->mapToSource(selected.first()).row())},
+            {"selected", selectionJson(selected)},
             {"sort",
              sortColumn >= 0 && sortColumn < ColumnCount
                  ? nlohmann::json{{"column", sortColumn},
@@ -392,11 +402,18 @@ QString ResultsPanel::setState(const nlohmann::json& s, const ResultSource& sour
     else
         view_->horizontalHeader()->setSortIndicator(-1, Qt::AscendingOrder);
     view_->setSortingEnabled(true);
-    const nlohmann::json selected = s.value("selected", nlohmann::json());
-    if (selected.is_number_unsigned() && selected.get<std::size_t>() < entries_.size())
-        selectRow(selected.get<int>());
-    else
+    // One row (a number, as version 2 first wrote it) or the rows being compared (a list).
+    nlohmann::json selected = s.value("selected", nlohmann::json());
+    if (!selected.is_array())
+        selected = nlohmann::json::array({selected});
+    std::vector<int> rowsToSelect;
+    for (const nlohmann::json& r : selected)
+        if (r.is_number_unsigned() && r.get<std::size_t>() < entries_.size())
+            rowsToSelect.push_back(r.get<int>());
+    if (rowsToSelect.empty())
         view_->clearSelection();
+    else
+        selectRows(rowsToSelect);
     return {};
 }
 

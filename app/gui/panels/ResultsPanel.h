@@ -3,6 +3,7 @@
 #include "koopman/evaluation/FitRunner.h"
 #include "koopman/evaluation/Sweep.h"
 
+#include <QModelIndex>
 #include <QWidget>
 
 #include <memory>
@@ -94,7 +95,7 @@ public:
 
     /// The table as a workspace saves it: {"rows": [{"fit": fit --json, "config": …} or
     /// {"cell": i}, …], "sweep": the sweep's results.json or null, "selected": the selected
-    /// row or null, "sort": {"column", "descending"} or null}.
+    /// row, the list of rows compared, or null, "sort": {"column", "descending"} or null}.
     [[nodiscard]] nlohmann::json state() const;
     /// Rebuilds the table from a state() without refitting (the rows keep no models); returns
     /// "" or a message naming the field. Rows saved without a session name get `source`'s.
@@ -104,6 +105,7 @@ signals:
     void selectionChanged();
 
 private:
+    [[nodiscard]] nlohmann::json selectionJson(const QModelIndexList& selected) const;
     void appendRow(const ResultEntry& e);
     void showImprovement(int modelRow);
     void showHealth(QStandardItem* status, const koopman::FitOutcome& o) const;

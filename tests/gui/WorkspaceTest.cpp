@@ -184,6 +184,7 @@ private slots:
         QVERIFY(results->selected());
         QCOMPARE(results->selectedEntries().size(), std::size_t(2));
         QVERIFY(results->state()["selected"].is_array());
+        results->view()->setColumnWidth(kw::ResultsPanel::Prediction, 217); // dragged wider
         // Plots: the prediction bars' tab, modeling traces, residuals.
         window.plotsPanel()->tabs()->setCurrentIndex(2);
         window.plotsPanel()->setTraceRole(koopman::PartRole::Train);
@@ -260,6 +261,12 @@ private slots:
                  Qt::DescendingOrder);
         QCOMPARE(reopened.resultsPanel()->state()["selected"], results->state()["selected"]);
         QCOMPARE(reopened.resultsPanel()->selectedEntries().size(), std::size_t(2));
+        // The row the analysis tabs show is the one they showed, the columns as wide.
+        const auto rowOf = [](const kw::ResultsPanel& panel) {
+            return panel.selected() - panel.entries().data();
+        };
+        QCOMPARE(rowOf(*reopened.resultsPanel()), rowOf(*results));
+        QCOMPARE(reopened.resultsPanel()->view()->columnWidth(kw::ResultsPanel::Prediction), 217);
         QVERIFY(reopened.resultsPanel()->lastSweep());
         QCOMPARE(reopened.resultsPanel()->lastSweep()->toJson(), results->lastSweep()->toJson());
 

@@ -312,6 +312,14 @@ nlohmann::json ResultsPanel::selectionJson(const QModelIndexList& selected) cons
     for (const QModelIndex& index : selected)
         rows.push_back(proxy_->mapToSource(index).row());
     std::sort(rows.begin(), rows.end());
+    // The current row first: it is the one the analysis tabs show, and selectRows makes the
+    // first row current again.
+    const QModelIndex current = view_->selectionModel()->currentIndex();
+    const auto at = current.isValid()
+                        ? std::find(rows.begin(), rows.end(), proxy_->mapToSource(current).row())
+                        : rows.end();
+    if (at != rows.end())
+        std::rotate(rows.begin(), at, at + 1);
     if (rows.empty())
         return nullptr;
     return rows.size() == 1 ? nlohmann::json(rows.front()) : nlohmann::json(rows);
@@ -338,7 +346,15 @@ nlohmann::json ResultsPanel::state() const {
                  ? nlohmann::json{{"column", sortColumn},
                                   {"descending", view_->horizontalHeader()->sortIndicatorOrder() ==
                                                      Qt::DescendingOrder}}
-                 : nlohmann::json(nullptr)}};
+                 : nlohmann::json(nullptr)},
+            {"column_widths", columnWidths()}};
+}
+
+nlohmann::json ResultsPanel::columnWidths() const {
+    nlohmann::json widths = nlohmann::json::array();
+    for (int c = 0; c < ColumnCount; ++c)
+        widths.push_back(view_->columnWidth(c));
+    return widths;
 }
 
 QString ResultsPanel::setState(const nlohmann::json& s, const ResultSource& source) {
@@ -394,6 +410,12 @@ QString ResultsPanel::setState(const nlohmann::json& s, const ResultSource& sour
         appendRow(e);
     refreshSingleFitImprovements();
     view_->resizeColumnsToContents();
+    // The widths the user left (a file without them, or with a wrong list, keeps these).
+    const nlohmann::json widths = s.value("column_widths", nlohmann::json());
+    if (widths.is_array() && widths.size() == std::size_t(ColumnCount))
+        for (int c = 0; c < ColumnCount; ++c)
+            if (widths[std::size_t(c)].is_number_integer() && widths[std::size_t(c)].get<int>() > 0)
+                view_->setColumnWidth(c, std::min(widths[std::size_t(c)].get<int>(), 4000));
     const nlohmann::json sort = s.value("sort", nlohmann::json());
     if (sort.is_object() && sort.value("column", -1) >= 0 && sort.value("column", -1) < ColumnCount)
         view_->horizontalHeader()->setSortIndicator(

@@ -95,7 +95,8 @@ public:
 
     /// The table as a workspace saves it: {"rows": [{"fit": fit --json, "config": …} or
     /// {"cell": i}, …], "sweep": the sweep's results.json or null, "selected": the selected
-    /// row, the list of rows compared, or null, "sort": {"column", "descending"} or null}.
+    /// row, the list of rows compared (the current one first), or null, "sort": {"column",
+    /// "descending"} or null, "column_widths": the widths the user left}.
     [[nodiscard]] nlohmann::json state() const;
     /// Rebuilds the table from a state() without refitting (the rows keep no models); returns
     /// "" or a message naming the field. Rows saved without a session name get `source`'s.
@@ -106,6 +107,7 @@ signals:
 
 private:
     [[nodiscard]] nlohmann::json selectionJson(const QModelIndexList& selected) const;
+    [[nodiscard]] nlohmann::json columnWidths() const;
     void appendRow(const ResultEntry& e);
     void showImprovement(int modelRow);
     void showHealth(QStandardItem* status, const koopman::FitOutcome& o) const;

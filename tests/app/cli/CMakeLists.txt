@@ -76,3 +76,27 @@ foreach(plugin kw_basis_monomial kw_basis_hermite kw_model_linear kw_model_bilin
         add_dependencies(test_sweep_shard_cli ${plugin})
     endif()
 endforeach()
+
+# koopman-cli export --c-header (docs/export.md, "C header"): the generated header compiled by
+# the host C compiler in double and float reproduces predict's free run (1e-12 and 1e-5 of the
+# outputs' range); models it cannot hold are refused. Skips without a C compiler.
+set(kw_c_header_plugins kw_basis_monomial kw_basis_hermite kw_basis_gaussian kw_basis_fourier
+    kw_basis_sparse_fourier kw_model_linear kw_model_bilinear kw_model_nonlinear kw_model_ssm)
+kw_add_test(test_c_header_cli SOURCES CHeaderCliTest.cpp CHeaderSupport.h LIBS koopman_data
+            LABELS app cli export TIMEOUT 900)
+target_compile_definitions(test_c_header_cli PRIVATE KW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# The header compiled by avr-gcc for the atmega2560 in float: flash and RAM reported and held
+# to the chip's 256 KiB and 8 KiB. Label "firmware" as the firmware build; skips without avr-gcc.
+kw_add_test(test_c_header_avr SOURCES CHeaderAvrTest.cpp CHeaderSupport.h
+            LABELS firmware export TIMEOUT 600)
+target_compile_definitions(test_c_header_avr PRIVATE KW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+foreach(test test_c_header_cli test_c_header_avr)
+    if(TARGET koopman-cli)
+        add_dependencies(${test} koopman-cli)
+    endif()
+    foreach(plugin ${kw_c_header_plugins})
+        if(TARGET ${plugin})
+            add_dependencies(${test} ${plugin})
+        endif()
+    endforeach()
+endforeach()

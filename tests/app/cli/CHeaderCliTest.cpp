@@ -204,7 +204,7 @@ private slots:
             "--model linear --basis gaussian --degree 12 --delays 1");
         row("kbm-monomial-d1-relifted", "demo",
             "--model bilinear --basis monomial --degree 2 --delays 1 --rollout relifted");
-        row("kbm-hermite-d2-soft3d", "soft3d",
+        row("kbm-hermite-d1-soft3d", "soft3d",
             "--model bilinear --basis hermite --degree 2 --delays 1 --rollout relifted", false);
         row("kbm-hermite-d2-ridge", "demo",
             "--model bilinear --basis hermite --degree 2 --delays 2 --ridge 0.01");

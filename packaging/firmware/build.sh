@@ -6,6 +6,10 @@
 #
 #   packaging/firmware/build.sh [OUTPUT_DIR]      (default: <repo>/build-firmware)
 #
+# With KW_RIG_MODEL=FILE.h (a header from `koopman-cli export MODEL.json --c-header FILE.h`)
+# a third image, koopman_rig-<soft2d|soft3d>-model.hex, predicts on board with that model
+# (docs/hardware.md); KW_RIG_MODEL_CHAMBERS (default 1) picks the rig it is built for.
+#
 # Exit 0 with "skipped: gcc-avr not installed" when the toolchain is absent; non-zero on any
 # compile or link error. Upload (not done here):
 #   avrdude -p atmega2560 -c wiring -P /dev/ttyACM0 -b 115200 -D -U flash:w:koopman_rig-soft2d.hex:i
@@ -37,6 +41,7 @@ cxxflags="$common -std=gnu++11 -fno-exceptions -fno-threadsafe-statics -fpermiss
 build_variant() {
     name=$1
     chambers=$2
+    model=${3:-}
     dir="$out/$name"
     rm -rf "$dir"
     mkdir -p "$dir/core"
@@ -60,7 +65,18 @@ build_variant() {
     # held to the warnings the project uses (-Wextra, -Werror) — the core is not ours.
     sketch="$dir/koopman_rig.cpp"
     { echo '#include <Arduino.h>'; echo '#line 1 "koopman_rig.ino"'; cat "$here/koopman_rig/koopman_rig.ino"; } > "$sketch"
-    avr-g++ $cxxflags -Wextra -Werror -DKW_RIG_CHAMBERS="$chambers" $includes -c "$sketch" -o "$dir/koopman_rig.o"
+    modelflags=""
+    if [ -n "$model" ]; then
+        # The sketch includes "rig_model.h" and calls rig_model_init/rig_model_step: the names
+        # the generator derives from that file name.
+        if ! grep -q 'rig_model_step' "$model"; then
+            echo "firmware: $model does not declare rig_model_step: export it as rig_model.h (koopman-cli export MODEL.json --c-header rig_model.h)" >&2
+            exit 1
+        fi
+        cp "$model" "$dir/rig_model.h"
+        modelflags="-DKW_RIG_MODEL -I$dir"
+    fi
+    avr-g++ $cxxflags -Wextra -Werror -DKW_RIG_CHAMBERS="$chambers" $modelflags $includes -c "$sketch" -o "$dir/koopman_rig.o"
     avr-gcc $common -Wl,--gc-sections -o "$dir/koopman_rig-$name.elf" "$dir/koopman_rig.o" $objects -lm
     avr-objcopy -O ihex -R .eeprom "$dir/koopman_rig-$name.elf" "$out/koopman_rig-$name.hex"
     echo "firmware: $out/koopman_rig-$name.hex"
@@ -69,3 +85,9 @@ build_variant() {
 
 build_variant soft2d 1
 build_variant soft3d 3
+if [ -n "${KW_RIG_MODEL:-}" ]; then
+    chambers=${KW_RIG_MODEL_CHAMBERS:-1}
+    rig=soft2d
+    [ "$chambers" = 1 ] || rig=soft3d
+    build_variant "$rig-model" "$chambers" "$KW_RIG_MODEL"
+fi

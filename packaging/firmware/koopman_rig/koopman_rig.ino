@@ -8,6 +8,9 @@
 //   the DFRobot SEN0158 IR positioning camera on I2C (3D rig).
 // - Clock: Timer1 ticks every 100 ms; each tick while sampling sends one `S` line.
 // - Watchdog: while sampling, 1 s without a valid line -> safe state, `E 5 watchdog`, `STOPPED`.
+// - Optional on-board prediction (-DKW_RIG_MODEL, docs/hardware.md): a model exported with
+//   `koopman-cli export MODEL.json --c-header rig_model.h` runs its free run on the rig and
+//   sends `P k y1 ... yn`, its prediction of sample k, after each `S` line.
 // The CRC and line format come from the freestanding header the host's parser uses too.
 #include <Arduino.h>
 #include <Wire.h>
@@ -105,6 +108,61 @@ static void sendError(uint8_t code, const char* text) {
     appendText(line, length, text);
     sendPayload(line);
 }
+
+// ---- On-board prediction (optional) ----------------------------------------------------------
+#ifdef KW_RIG_MODEL
+// The generated header is C99 that also compiles as C++; its constants stay in RAM here
+// (avr-gcc's __flash is C only), which suits the small models docs/export.md measures.
+#define KW_REAL float
+#include "rig_model.h"
+static_assert(RIG_MODEL_INPUTS == KW_RIG_CHAMBERS, "rig_model.h: the model's inputs must be the chambers' duties");
+static_assert(RIG_MODEL_OUTPUTS == (KW_RIG_CHAMBERS == 1 ? 1 : 2), "rig_model.h: the model's outputs must be the rig's");
+static rig_model_state model;
+// The last d + 1 measured outputs and d applied duties, newest first (what init needs).
+static float recentY[(RIG_MODEL_DELAYS + 1) * RIG_MODEL_OUTPUTS];
+static float recentU[RIG_MODEL_DELAYS * RIG_MODEL_INPUTS + 1];
+static uint32_t measuredInRow = 0; // samples since START or since a sample was lost
+static bool modelRunning = false;
+
+static void resetPrediction() {
+    measuredInRow = 0;
+    modelRunning = false;
+}
+
+// Sample k measured y_k with the duties u_k applied: the free run of koopman-cli predict
+// starts once d + 1 samples are in (and again after a divergence) and predicts y_{k+1}.
+static void predictNext(const float* u, const float* y) {
+    for (int i = (RIG_MODEL_DELAYS + 1) * RIG_MODEL_OUTPUTS - 1; i >= RIG_MODEL_OUTPUTS; --i)
+        recentY[i] = recentY[i - RIG_MODEL_OUTPUTS];
+    for (int i = 0; i < RIG_MODEL_OUTPUTS; ++i)
+        recentY[i] = y[i];
+    ++measuredInRow;
+    if (!modelRunning && measuredInRow > RIG_MODEL_DELAYS) {
+        rig_model_init(&model, recentY, recentU);
+        modelRunning = true;
+    }
+    if (modelRunning) {
+        float next[RIG_MODEL_OUTPUTS];
+        if (rig_model_step(&model, u, next) != 0) {
+            modelRunning = false; // diverged: start again from measurements
+        } else {
+            char line[rp::kMaxPayload + 1];
+            size_t length = 0;
+            appendText(line, length, "P");
+            appendUnsigned(line, length, sampleIndex + 1);
+            for (int i = 0; i < RIG_MODEL_OUTPUTS; ++i)
+                appendNumber(line, length, next[i], 2);
+            sendPayload(line);
+        }
+    }
+#if RIG_MODEL_DELAYS > 0
+    for (int i = RIG_MODEL_DELAYS * RIG_MODEL_INPUTS - 1; i >= RIG_MODEL_INPUTS; --i)
+        recentU[i] = recentU[i - RIG_MODEL_INPUTS];
+    for (int i = 0; i < RIG_MODEL_INPUTS; ++i)
+        recentU[i] = u[i];
+#endif
+}
+#endif
 
 // ---- Actuators -----------------------------------------------------------------------------
 // 10-bit fast PWM, TOP = ICR3 = 1023, prescaler 256: 16 MHz / 256 / 1024 ≈ 61 Hz.
@@ -309,6 +367,9 @@ static void handleLine(char* line, size_t length) {
             interrupts();
             sampleIndex = 0;
             sampling = true;
+#ifdef KW_RIG_MODEL
+            resetPrediction();
+#endif
         }
     } else if (strcmp(fields[0], "U") == 0) {
         handleUpdate(fields, count);
@@ -342,23 +403,33 @@ static void sendSample() {
     appendText(line, length, "S");
     appendUnsigned(line, length, sampleIndex);
     appendUnsigned(line, length, sampleIndex * kSampleMs);
-    for (uint8_t i = 0; i < kChambers; ++i)
-        appendNumber(line, length, applyDuty(i, applied[i]), 2);
+    float duty[3];
+    for (uint8_t i = 0; i < kChambers; ++i) {
+        duty[i] = applyDuty(i, applied[i]);
+        appendNumber(line, length, duty[i], 2);
+    }
     for (uint8_t i = 0; i < kChambers; ++i)
         appendNumber(line, length, readPressure(i), 2);
 #if KW_RIG_CHAMBERS == 1
-    appendNumber(line, length, kFlexGain * (analogRead(kFlexPin) - kFlexZero), 2);
+    const float out[1] = {kFlexGain * (analogRead(kFlexPin) - kFlexZero)};
+    appendNumber(line, length, out[0], 2);
 #else
-    float x = 0, y = 0;
-    if (!readCamera(x, y)) {
+    float out[2] = {0, 0};
+    if (!readCamera(out[0], out[1])) {
         sendError(6, "camera sees no marker");
         ++sampleIndex;
+#ifdef KW_RIG_MODEL
+        resetPrediction(); // the ring would skip a sample
+#endif
         return; // a sample without its output is not a sample: the host sees a gap
     }
-    appendNumber(line, length, x, 0);
-    appendNumber(line, length, y, 0);
+    appendNumber(line, length, out[0], 0);
+    appendNumber(line, length, out[1], 0);
 #endif
     sendPayload(line);
+#ifdef KW_RIG_MODEL
+    predictNext(duty, out);
+#endif
     ++sampleIndex;
 }
 

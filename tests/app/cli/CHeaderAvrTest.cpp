@@ -3,11 +3,14 @@
 // atmega2560 in float (-std=c99 -pedantic -Wall -Wextra -Werror -Os), and avr-size's flash and
 // static RAM are printed and held to the chip's 256 KiB and 8 KiB. The same model compiled with
 // KW_ROM=__flash (-std=gnu99: avr-gcc's named address space) keeps its constants in flash, so
-// its RAM must shrink by at least the bytes of the matrices. Skips where avr-gcc is absent
-// (packaging/install-deps.sh --firmware installs it).
+// its RAM must shrink by at least the bytes of the matrices. The rig firmware's optional
+// on-board prediction (packaging/firmware/build.sh with KW_RIG_MODEL) builds with such a header.
+// Skips where avr-gcc is absent (packaging/install-deps.sh --firmware installs it).
 #include "CHeaderSupport.h"
 
 #include <QDir>
+#include <QFile>
+#include <QProcess>
 #include <QRegularExpression>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -141,6 +144,42 @@ private slots:
         // The matrices leave RAM: at least 4 bytes a float less (the counts above).
         QVERIFY2(plain.ram - rom.ram >= 4L * constants,
                  qPrintable(QStringLiteral("RAM %1 -> %2").arg(plain.ram).arg(rom.ram)));
+    }
+
+    /// The firmware with -DKW_RIG_MODEL: a KLM of the one-chamber demo session, exported as
+    /// rig_model.h, compiled into the soft2d sketch by build.sh (avr-g++, -Wextra -Werror).
+    void firmwareBuildsWithModel() {
+        const QString dir = tmp_.path() + QStringLiteral("/firmware-model");
+        QVERIFY(QDir().mkpath(dir));
+        const QString model = dir + QStringLiteral("/MODEL.json");
+        const kwtest::CliRun fit = kwtest::runKoopmanCli(
+            {QStringLiteral("fit"), kwtest::demoSession(), QStringLiteral("--model"),
+             QStringLiteral("linear"), QStringLiteral("--basis"), QStringLiteral("monomial"),
+             QStringLiteral("--degree"), QStringLiteral("2"), QStringLiteral("--save"), model});
+        QVERIFY2(fit.exitCode == 0, qPrintable(fit.err));
+        const QString header = dir + QStringLiteral("/rig_model.h");
+        const kwtest::CliRun ex = kwtest::runKoopmanCli(
+            {QStringLiteral("export"), model, QStringLiteral("--c-header"), header});
+        QVERIFY2(ex.exitCode == 0, qPrintable(ex.err));
+
+        QProcess p;
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert(QStringLiteral("KW_RIG_MODEL"), header);
+        p.setProcessEnvironment(env);
+        p.start(QStringLiteral("sh"),
+                {QStringLiteral(KW_SOURCE_DIR) + QStringLiteral("/packaging/firmware/build.sh"),
+                 dir + QStringLiteral("/out")});
+        QVERIFY(p.waitForStarted(30000));
+        QVERIFY(p.waitForFinished(500000));
+        const QString out = QString::fromUtf8(p.readAllStandardOutput());
+        const QString err = QString::fromUtf8(p.readAllStandardError());
+        if (out.contains(QStringLiteral("skipped")))
+            QSKIP(qPrintable(out.trimmed()));
+        QVERIFY2(p.exitStatus() == QProcess::NormalExit && p.exitCode() == 0, qPrintable(err));
+        QVERIFY(QFile::exists(dir + QStringLiteral("/out/koopman_rig-soft2d-model.hex")));
+        const int at = out.indexOf(QStringLiteral("koopman_rig-soft2d-model.hex"));
+        QVERIFY(at >= 0);
+        qInfo("firmware with on-board prediction: %s", qPrintable(out.mid(at).simplified()));
     }
 };
 

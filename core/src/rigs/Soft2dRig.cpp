@@ -96,20 +96,18 @@ void Soft2dRig::reset(std::uint64_t seed) {
 }
 
 void Soft2dRig::vent() {
+    measured_.reset(); // a reading of the state before venting is not this state's
     x_ = {0.0, 0.0, 0.0, 0.0};
     sensorStrip_ = 0.0;
 }
 
-RigSample Soft2dRig::step(const Vector& duties) {
+RigSample Soft2dRig::measure() {
+    if (measured_)
+        return *measured_;
     const Soft2dParameters& q = parameters_;
-    const auto [duty, clamped] = rigvalidation::clampDuties(name(), duties, inputs_);
-
     RigSample sample;
     sample.t = static_cast<double>(k_) * q.samplePeriod;
-    sample.duties = duty;
-    sample.clamped = clamped;
-
-    // Measure first (sample k reads the state at t_k) ...
+    // Sample k reads the state at t_k.
     const double angle = x_[1] * kDegPerRad;
     if (angle > sensorStrip_ + q.angleBacklash / 2)
         sensorStrip_ = angle - q.angleBacklash / 2;
@@ -120,6 +118,19 @@ RigSample Soft2dRig::step(const Vector& duties) {
     sample.outputs = Vector::Constant(1, rigphysics::quantize(angleRead, q.angleResolution));
     sample.pressures =
         Vector::Constant(1, rigphysics::quantize(pressureRead, q.pressureResolution));
+    measured_ = sample;
+    return sample;
+}
+
+RigSample Soft2dRig::step(const Vector& duties) {
+    const Soft2dParameters& q = parameters_;
+    const auto [duty, clamped] = rigvalidation::clampDuties(name(), duties, inputs_);
+
+    // Measure first (or take what measure() read of this sample) ...
+    RigSample sample = measure();
+    measured_.reset();
+    sample.duties = duty;
+    sample.clamped = clamped;
 
     // ... then let the duty act for one sample period.
     const rigphysics::Valve valve = valveOf(q);

@@ -108,6 +108,7 @@ void Soft3dRig::reset(std::uint64_t seed) {
 }
 
 void Soft3dRig::vent() {
+    measured_.reset(); // a reading of the state before venting is not this state's
     x_.fill(0.0);
 }
 
@@ -127,19 +128,12 @@ std::array<double, 2> Soft3dRig::cameraTip(const std::array<double, 7>& x) const
     return {radialPerBend * x[3] * magnification, radialPerBend * x[4] * magnification};
 }
 
-RigSample Soft3dRig::step(const Vector& duties) {
+RigSample Soft3dRig::measure() {
+    if (measured_)
+        return *measured_;
     const Soft3dParameters& q = parameters_;
-    // Named, not a structured binding: the rates lambda below uses the duties, and a lambda
-    // may not capture a structured binding before C++20 (clang refuses it).
-    const auto clampedDuties = rigvalidation::clampDuties(name(), duties, inputs_);
-    const Vector& duty = clampedDuties.first;
-
     RigSample sample;
     sample.t = static_cast<double>(k_) * q.samplePeriod;
-    sample.duties = duty;
-    sample.clamped = clampedDuties.second;
-
-    // Measure sample k from the state at t_k ...
     const auto tip = cameraTip(x_);
     sample.outputs.resize(2);
     for (int axis = 0; axis < 2; ++axis)
@@ -149,6 +143,22 @@ RigSample Soft3dRig::step(const Vector& duties) {
     for (int c = 0; c < 3; ++c)
         sample.pressures(c) = rigphysics::quantize(
             x_[c] + rigphysics::gaussian(noise_, q.pressureNoise), q.pressureResolution);
+    measured_ = sample;
+    return sample;
+}
+
+RigSample Soft3dRig::step(const Vector& duties) {
+    const Soft3dParameters& q = parameters_;
+    // Named, not a structured binding: the rates lambda below uses the duties, and a lambda
+    // may not capture a structured binding before C++20 (clang refuses it).
+    const auto clampedDuties = rigvalidation::clampDuties(name(), duties, inputs_);
+    const Vector& duty = clampedDuties.first;
+
+    // Measure sample k from the state at t_k (or take what measure() read of it) ...
+    RigSample sample = measure();
+    measured_.reset();
+    sample.duties = duty;
+    sample.clamped = clampedDuties.second;
 
     // ... then let the duties act for one sample period.
     const rigphysics::Valve valve{q.supplyPressure, q.crackingDuty, q.fullScaleDuty, q.fillRate,

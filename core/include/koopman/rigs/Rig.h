@@ -61,6 +61,10 @@ public:
     /// (clamped to the input ranges). Throws InputError for a wrong number of duties or a
     /// non-finite duty.
     [[nodiscard]] virtual RigSample step(const Vector& duties) = 0;
+    /// Measures sample k (outputs and pressures from the state at t_k; `duties` left empty)
+    /// without advancing. The next step() reports this same reading, so the noise stream is
+    /// the one step() alone draws. What a lock-step controller needs: y_k before it picks u_k.
+    [[nodiscard]] virtual RigSample measure() = 0;
     /// The safe state of PROTOCOL.md: valves closed, chambers vented, the body back at rest.
     /// Keeps the clock and the noise stream running (unlike reset).
     virtual void vent() = 0;

@@ -5,6 +5,7 @@
 #include "koopman/rigs/Rig.h"
 
 #include <array>
+#include <optional>
 #include <random>
 
 namespace koopman {
@@ -64,6 +65,7 @@ public:
 
     void reset(std::uint64_t seed) override;
     [[nodiscard]] RigSample step(const Vector& duties) override;
+    [[nodiscard]] RigSample measure() override;
     void vent() override;
     [[nodiscard]] std::uint64_t seed() const override { return seed_; }
     [[nodiscard]] Index sampleIndex() const override { return k_; }
@@ -78,6 +80,7 @@ private:
     double sensorStrip_ = 0.0; ///< deg, where the flex sensor's strip sits inside its play
     std::uint64_t seed_ = 0;
     Index k_ = 0;
+    std::optional<RigSample> measured_; ///< sample k_ once measure() read it
     std::mt19937_64 noise_;
 };
 

@@ -524,6 +524,12 @@ void RecordingStore::update(const std::vector<std::size_t>& gaps, const Recordin
     writeEntry(false, gaps, counts, {});
 }
 
+void RecordingStore::annotate(const nlohmann::json& fields) {
+    if (!fields.is_object())
+        throw std::invalid_argument("RecordingStore::annotate: fields must be a JSON object");
+    annotations_.update(fields);
+}
+
 void RecordingStore::finish(bool complete, const std::vector<std::size_t>& gaps,
                             const RecordingCounts& counts, const std::string& reason) {
     std::string why = reason;
@@ -579,6 +585,9 @@ void RecordingStore::writeEntry(bool complete, const std::vector<std::size_t>& g
                                 {"on_disk", rows_}};
     if (!reason.empty())
         recording["reason"] = reason;
+    for (auto it = annotations_.begin(); it != annotations_.end(); ++it)
+        if (!recording.contains(it.key()))
+            recording[it.key()] = it.value();
     placed.extra["recording"] = std::move(recording);
     if (mine != session.runs.end())
         *mine = std::move(placed);

@@ -99,6 +99,9 @@ public:
     /// before).
     void appendRow(double t, const std::vector<double>& inputs, const std::vector<double>& outputs,
                    const std::vector<double>& aux);
+    /// Fields merged into this run's `recording` entry from the next session.json write on
+    /// (a control run's model and weights: docs/control.md); the store's own fields win.
+    void annotate(const nlohmann::json& fields);
     /// Syncs the CSV and merges the current gaps and counts into session.json (still
     /// incomplete). Throws RecordingWriteError or InputError naming the file.
     void update(const std::vector<std::size_t>& gaps, const RecordingCounts& counts);
@@ -131,6 +134,7 @@ private:
     Run entry_; ///< this run's entry in session.json (without its `recording`)
     std::string rigLine_;
     std::string started_;
+    nlohmann::json annotations_ = nlohmann::json::object();
     std::filesystem::path csvPath_;
     std::filesystem::path reservePath_; ///< space kept for the last session.json update
     int reserveFd_ = -1; ///< holds an flock on the reserve while the run records

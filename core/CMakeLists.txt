@@ -59,6 +59,16 @@ kw_core_library(koopman_analysis analysis PUBLIC_DEPS koopman_evaluation)
 kw_core_library(koopman_export export PUBLIC_DEPS koopman_data
     PRIVATE_DEPS PkgConfig::MATIO PkgConfig::LIBZIP)
 kw_core_library(koopman_rigs rigs PUBLIC_DEPS koopman_data)
+# Koopman MPC (METHOD.md §10): its box-constrained QPs go to ALGLIB's minqp (Debian
+# libalglib-dev, whose CMake config gives only a library and an include folder), privately.
+find_package(ALGLIB CONFIG REQUIRED)
+if(NOT TARGET kw_alglib)
+    add_library(kw_alglib INTERFACE IMPORTED)
+    target_include_directories(kw_alglib SYSTEM INTERFACE ${ALGLIB_INCLUDE_DIRS})
+    target_link_libraries(kw_alglib INTERFACE ${ALGLIB_LIB})
+endif()
+kw_core_library(koopman_control control PUBLIC_DEPS koopman_evaluation koopman_rigs
+    PRIVATE_DEPS kw_alglib koopman_protocol)
 kw_core_library(koopman_protocol protocol PRIVATE_DEPS koopman_data)
 get_target_property(kw_protocol_type koopman_protocol TYPE)
 if(kw_protocol_type STREQUAL "INTERFACE_LIBRARY")
@@ -70,7 +80,7 @@ endif()
 
 # Everything of the core, for the app and the tests: Qt-free.
 set(KW_CORE_LIBRARIES koopman_data koopman_lifting koopman_models koopman_evaluation koopman_analysis koopman_export
-    koopman_rigs koopman_protocol)
+    koopman_rigs koopman_control koopman_protocol)
 set(KW_CORE_LIBRARIES ${KW_CORE_LIBRARIES} PARENT_SCOPE)
 add_library(koopman_core INTERFACE)
 add_library(koopman::core ALIAS koopman_core)

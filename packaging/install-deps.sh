@@ -9,7 +9,7 @@ set -euo pipefail
 packages=(build-essential cmake pkg-config git ccache
           qt6-base-dev qt6-serialport-dev qt6-svg-dev libqcustomplot-dev
           libeigen3-dev nlohmann-json3-dev libmatio-dev libzip-dev zlib1g-dev libbenchmark-dev
-          libopenblas-dev liblapacke-dev
+          libopenblas-dev liblapacke-dev libalglib-dev
           dpkg-dev file appstream)
 for flag in "$@"; do
     case "$flag" in

@@ -1,0 +1,82 @@
+#pragma once
+/// @file ClosedLoop.h
+/// @brief Koopman MPC closing the loop around a virtual rig in lock-step (as fast as it
+/// computes, not in real time), the run recorded into a session the way the recorder writes
+/// one (koopman::RecordingStore), and scored as METHOD.md §10 says.
+#include "koopman/control/KoopmanMpc.h"
+#include "koopman/control/Reference.h"
+#include "koopman/evaluation/SavedModel.h"
+#include "koopman/rigs/Rig.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace koopman {
+
+/// @brief The controller's choices in the user's terms (scalars times METHOD.md's I).
+struct ControlWeights {
+    int horizon = 10;
+    double q = 1.0;
+    double r = 0.01;
+    double s = 1.0;
+    QpAlgorithm algorithm = QpAlgorithm::QuickQp;
+};
+
+/// MPC settings for `saved` on `rig`: its weights, and the rig's input range (each `in`
+/// channel's MIN … MAX) in the model's scaled units; the time budget is the model's sample
+/// period (the rig's when the model has none). Throws InputError naming the first channel
+/// whose name differs between the model and the rig, or when their sample periods differ.
+[[nodiscard]] MpcSettings mpcSettingsFor(const SavedModel& saved, const Rig& rig,
+                                         const ControlWeights& weights);
+
+/// @brief One closed-loop run to make.
+struct ControlRunPlan {
+    std::filesystem::path session; ///< created from the rig when it has no session.json
+    std::string run;
+    Index samples = 0;             ///< 0: as many as the reference has
+    double settle = 10.0;          ///< s: tracking is scored from t ≥ settle
+    std::uint64_t seed = 0;        ///< of the rig's sensor noise
+    /// What the run's `recording.control` entry says besides the weights and the results
+    /// (the model's and the reference's files).
+    nlohmann::json details = nlohmann::json::object();
+};
+
+/// @brief What a run did (CONTRACT.md's control JSON).
+struct ControlOutcome {
+    std::optional<double> trackingNrmse;              ///< null when a reference range is 0
+    std::vector<std::optional<double>> perOutput;
+    Index samples = 0;                                ///< recorded
+    Index scored = 0;                                 ///< samples with t ≥ settle
+    Index solves = 0;
+    double medianMs = 0.0, p99Ms = 0.0, maxMs = 0.0;  ///< per-sample solve times
+    Index lateSolves = 0;
+    std::string status = "ok";
+    std::filesystem::path runFile;
+};
+
+/// The aux channels of a control session: the rig's pressures, then `ref_<output>` per
+/// output (the reference recorded beside what it asked for).
+[[nodiscard]] ChannelList controlAuxChannels(const Rig& rig);
+
+/// Resets the rig to `plan.seed` and runs it for plan.samples (the reference's length when 0)
+/// samples. For k < d the rig rests at its lowest duties (there is no ζ_k yet); from k = d on,
+/// every sample relifts from the measured outputs and applied inputs, plans over the reference
+/// preview and applies the first input. Each sample is recorded (inputs applied, outputs
+/// measured, aux = pressures and the reference r_k); the rig is vented at the end and on every
+/// error. Throws InputError for a session that can not take the run (RecordingStore's
+/// messages) or a bad plan.
+[[nodiscard]] ControlOutcome runClosedLoop(Rig& rig, const SavedModel& saved, KoopmanMpc& mpc,
+                                           const Reference& reference,
+                                           const ControlRunPlan& plan);
+
+/// Tracking NRMSE of METHOD.md §10 over rows `first` … of y and r (K x n): §7's NRMSE with
+/// the reference in place of the measurement (its range the denominator), per output.
+[[nodiscard]] std::vector<std::optional<double>>
+trackingNrmsePerOutput(const Matrix& y, const Matrix& r, Index first);
+
+} // namespace koopman

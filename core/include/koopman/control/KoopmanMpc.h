@@ -1,0 +1,117 @@
+#pragma once
+/// @file KoopmanMpc.h
+/// @brief Koopman model predictive control (METHOD.md §10): a fitted KLM's condensed
+/// prediction over a horizon, a box-constrained QP per sample solved by ALGLIB's minqp,
+/// warm-started from the shifted previous plan. Everything here is in the model's scaled units;
+/// koopman::ClosedLoop (ClosedLoop.h) converts to and from the rig's units.
+#include "koopman/Types.h"
+#include "koopman/prep/DelayEmbedding.h"
+
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace koopman {
+
+struct SavedModel;
+class BoxQp;
+
+/// @brief The linear predictor the controller plans with: z_{k+1} = A z_k + B u_k,
+/// ŷ_k = C z_k, and the lifting z = ψ(ζ) of the delay embedding ζ (METHOD.md §3, §5).
+struct LinearPredictor {
+    Matrix a; ///< N x N
+    Matrix b; ///< N x m
+    Matrix c; ///< n x N
+    DelayEmbedding embedding;
+    std::function<Vector(const Vector&)> lift; ///< ζ (q) -> z (N)
+};
+
+/// The predictor of a saved Koopman linear model, its lifting the model's own ψ. Throws
+/// RefusedError naming the model for anything else: a KBM (its input enters through B(z), so
+/// the prediction is not linear in U), a KNM (nonlinear in u), the SSM (not a lifted model) and
+/// a KLM on the kernel route (it keeps no explicit A and B).
+[[nodiscard]] LinearPredictor linearPredictorOf(const SavedModel& saved);
+
+/// The minqp algorithm a controller uses (docs/control.md says which is the default, and why).
+enum class QpAlgorithm { QuickQp, Bleic, DenseAul, DenseIpm };
+[[nodiscard]] const char* toString(QpAlgorithm algorithm);
+/// Throws InputError listing the names for anything but quickqp, bleic, dense-aul, dense-ipm.
+[[nodiscard]] QpAlgorithm qpAlgorithmFromString(const std::string& name);
+
+/// @brief The controller's choices, in scaled units. Weights are diagonals (Q: n, R and S: m).
+struct MpcSettings {
+    int horizon = 10;     ///< N_p
+    Vector q;             ///< output weights (n); METHOD.md's default I
+    Vector r;             ///< input weights (m); default 0.01
+    Vector s;             ///< input-rate weights (m); default 1
+    Vector uMin;          ///< lowest input (m), scaled
+    Vector uMax;          ///< highest input (m), scaled
+    QpAlgorithm algorithm = QpAlgorithm::QuickQp;
+    double budgetSeconds = 0.1; ///< a solve taking longer is late
+};
+
+/// The weights of METHOD.md §10's defaults (Q = I, R = 0.01 I, S = I) times the given scalars.
+[[nodiscard]] MpcSettings defaultMpcSettings(int outputs, int inputs, double q = 1.0,
+                                             double r = 0.01, double s = 1.0);
+
+/// @brief One sample's decision.
+struct MpcDecision {
+    Vector u;                  ///< the input to apply (m, scaled)
+    Vector plan;               ///< the plan it came from (N_p·m, scaled; the shifted previous
+                               ///< plan when the solve was late)
+    double solveSeconds = 0.0; ///< wall time of the QP solve
+    bool late = false;         ///< failed or over budget: the previous plan's next input applied
+    std::string failure;       ///< why, when late
+};
+
+/// @brief The controller: F, G and the Hessian formed once from the predictor; per sample only
+/// the linear term changes.
+///
+/// The cost over U = [u_k; …; u_{k+N_p−1}] is
+/// Σ_i (ŷ_{k+i} − r_{k+i})ᵀ Q (ŷ_{k+i} − r_{k+i}) + u_{k+i−1}ᵀ R u_{k+i−1} + Δu_{k+i−1}ᵀ S Δu_{k+i−1}
+/// = Uᵀ H U + 2 gᵀ U + const, with Ŷ = F z_k + G U, H = GᵀQ̄G + R̄ + DᵀS̄D and
+/// g = GᵀQ̄ (F z_k − r̄) − DᵀS̄ e, e = [u_{k−1}; 0; …] (D the first-difference matrix).
+class KoopmanMpc {
+public:
+    /// Throws InputError for a horizon < 1, weights of the wrong length or negative, a bound
+    /// pair with min > max, or matrices whose shapes do not agree.
+    KoopmanMpc(LinearPredictor predictor, MpcSettings settings);
+    ~KoopmanMpc();
+    KoopmanMpc(const KoopmanMpc&) = delete;
+    KoopmanMpc& operator=(const KoopmanMpc&) = delete;
+
+    [[nodiscard]] const Matrix& f() const { return f_; }       ///< (N_p·n) x N
+    [[nodiscard]] const Matrix& g() const { return g_; }       ///< (N_p·n) x (N_p·m)
+    [[nodiscard]] const Matrix& hessian() const { return h_; } ///< (N_p·m) x (N_p·m)
+    [[nodiscard]] const MpcSettings& settings() const { return settings_; }
+    [[nodiscard]] const LinearPredictor& predictor() const { return predictor_; }
+
+    /// z_k = ψ(ζ_k) from the rows of measured outputs y (K x n) and applied inputs u (K x m),
+    /// scaled; k ≥ d (DelayEmbedding::at).
+    [[nodiscard]] Vector relift(const Matrix& y, const Matrix& u, Index k) const;
+    /// The linear term g for state z, the reference preview (N_p x n: r_{k+1} … r_{k+N_p})
+    /// and the last applied input.
+    [[nodiscard]] Vector linearTerm(const Vector& z, const Matrix& preview,
+                                    const Vector& previousInput) const;
+
+    /// Plans from z_k and applies the first input; warm-started from the previous plan shifted
+    /// by one sample (the last input repeated). Before the first call the previous plan holds
+    /// `previousInput` throughout.
+    [[nodiscard]] MpcDecision decide(const Vector& z, const Matrix& preview,
+                                     const Vector& previousInput);
+    /// Forgets the previous plan (a new run).
+    void restart();
+
+private:
+    [[nodiscard]] Vector qpLowerBound() const; ///< uMin over the horizon
+    [[nodiscard]] Vector qpUpperBound() const;
+
+    LinearPredictor predictor_;
+    MpcSettings settings_;
+    Matrix f_, g_, h_;
+    Matrix gq_;      ///< Gᵀ Q̄, the part of g that multiplies the predicted error
+    Vector plan_;    ///< the previous plan (empty before the first decision)
+    std::unique_ptr<BoxQp> qp_;
+};
+
+} // namespace koopman

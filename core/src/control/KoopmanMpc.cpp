@@ -1,0 +1,220 @@
+#include "koopman/control/KoopmanMpc.h"
+
+#include "BoxQp.h"
+
+#include "koopman/Error.h"
+#include "koopman/evaluation/SavedModel.h"
+#include "koopman/models/LiftedKoopmanModel.h"
+
+#include <chrono>
+#include <utility>
+
+namespace koopman {
+
+LinearPredictor linearPredictorOf(const SavedModel& saved) {
+    const std::string& id = saved.modelId;
+    const auto* lifted = dynamic_cast<const LiftedKoopmanModel*>(saved.model.get());
+    if (id == "bilinear")
+        throw RefusedError("model '" + id + "': Koopman MPC needs a Koopman linear model (KLM); "
+                           "a bilinear model's input enters through B(z), so its prediction is "
+                           "not linear in the plan (refit it as a linear model)");
+    if (id == "nonlinear")
+        throw RefusedError("model '" + id + "': Koopman MPC needs a Koopman linear model (KLM); "
+                           "a nonlinear model is nonlinear in u (refit it as a linear model)");
+    if (id != "linear")
+        throw RefusedError("model '" + id + "': Koopman MPC needs a Koopman linear model (KLM)");
+    if (!lifted)
+        throw RefusedError("model 'linear' was fitted on the kernel route and keeps no explicit "
+                           "A and B: Koopman MPC needs them (refit with a smaller basis)");
+    if (!lifted->fitted())
+        throw RefusedError("model 'linear' is not fitted");
+    LinearPredictor p;
+    p.a = lifted->a();
+    p.b = lifted->b();
+    p.c = lifted->c();
+    p.embedding = lifted->embedding();
+    // The model's own ψ (a copy of its shared basis), so the controller lifts exactly as the
+    // model was fitted.
+    const LiftedState lifting = lifted->liftedState();
+    p.lift = [lifting](const Vector& zeta) { return lifting.liftOne(zeta); };
+    return p;
+}
+
+const char* toString(QpAlgorithm algorithm) {
+    switch (algorithm) {
+    case QpAlgorithm::QuickQp:
+        return "quickqp";
+    case QpAlgorithm::Bleic:
+        return "bleic";
+    case QpAlgorithm::DenseAul:
+        return "dense-aul";
+    case QpAlgorithm::DenseIpm:
+        return "dense-ipm";
+    }
+    return "?";
+}
+
+QpAlgorithm qpAlgorithmFromString(const std::string& name) {
+    for (QpAlgorithm a : {QpAlgorithm::QuickQp, QpAlgorithm::Bleic, QpAlgorithm::DenseAul,
+                          QpAlgorithm::DenseIpm})
+        if (name == toString(a))
+            return a;
+    throw InputError("unknown QP algorithm '" + name +
+                     "' (known: quickqp, bleic, dense-aul, dense-ipm)");
+}
+
+MpcSettings defaultMpcSettings(int outputs, int inputs, double q, double r, double s) {
+    MpcSettings settings;
+    settings.q = Vector::Constant(outputs, q);
+    settings.r = Vector::Constant(inputs, r);
+    settings.s = Vector::Constant(inputs, s);
+    settings.uMin = Vector::Constant(inputs, -1.0);
+    settings.uMax = Vector::Constant(inputs, 1.0);
+    return settings;
+}
+
+namespace {
+
+void checkWeights(const char* name, const Vector& w, Index size) {
+    if (w.size() != size)
+        throw InputError(std::string("MPC weight ") + name + ": " + std::to_string(w.size()) +
+                         " values for " + std::to_string(size) + " channels");
+    if (!w.allFinite() || (w.array() < 0.0).any())
+        throw InputError(std::string("MPC weight ") + name + " must be finite and >= 0");
+}
+
+void check(const LinearPredictor& p, const MpcSettings& s) {
+    const Index n = p.c.rows(), m = p.b.cols(), N = p.a.rows();
+    if (p.a.cols() != N || p.b.rows() != N || p.c.cols() != N || n < 1 || m < 1)
+        throw InputError("MPC: the predictor's A, B and C do not agree in shape");
+    if (p.embedding.outputs != n || p.embedding.inputs != m || !p.lift)
+        throw InputError("MPC: the predictor's delay embedding does not match C and B");
+    if (s.horizon < 1 || s.horizon > 1000)
+        throw InputError("MPC horizon must be 1..1000 samples (got " + std::to_string(s.horizon) +
+                         ")");
+    checkWeights("Q", s.q, n);
+    checkWeights("R", s.r, m);
+    checkWeights("S", s.s, m);
+    if (s.uMin.size() != m || s.uMax.size() != m)
+        throw InputError("MPC input bounds: " + std::to_string(m) + " values needed");
+    for (Index i = 0; i < m; ++i)
+        if (!(s.uMin(i) <= s.uMax(i)))
+            throw InputError("MPC input bounds of input " + std::to_string(i + 1) +
+                             ": min is above max");
+    if (!(s.budgetSeconds > 0.0))
+        throw InputError("MPC time budget must be > 0 s");
+}
+
+} // namespace
+
+KoopmanMpc::KoopmanMpc(LinearPredictor predictor, MpcSettings settings)
+    : predictor_(std::move(predictor)), settings_(std::move(settings)) {
+    check(predictor_, settings_);
+    const Matrix& a = predictor_.a;
+    const Matrix& b = predictor_.b;
+    const Matrix& c = predictor_.c;
+    const Index n = c.rows(), m = b.cols(), N = a.rows(), np = settings_.horizon;
+
+    // F = [CA; CA²; …; CA^Np], G(i, j) = C A^{i−j} B for j ≤ i (1-based blocks): the powers
+    // C A^k are built once, by repeated multiplication from the left of C.
+    std::vector<Matrix> cPowers; // C A^k, k = 0 … Np
+    cPowers.push_back(c);
+    for (Index k = 1; k <= np; ++k)
+        cPowers.push_back(cPowers.back() * a);
+    f_.resize(np * n, N);
+    g_ = Matrix::Zero(np * n, np * m);
+    for (Index i = 0; i < np; ++i) {
+        f_.middleRows(i * n, n) = cPowers[i + 1];
+        for (Index j = 0; j <= i; ++j)
+            g_.block(i * n, j * m, n, m) = cPowers[i - j] * b;
+    }
+
+    // Q̄, R̄, S̄ block diagonal; D the first difference (Δu_i = u_i − u_{i−1}, u_{−1} in e).
+    Vector qBar(np * n), rBar(np * m), sBar(np * m);
+    for (Index i = 0; i < np; ++i) {
+        qBar.segment(i * n, n) = settings_.q;
+        rBar.segment(i * m, m) = settings_.r;
+        sBar.segment(i * m, m) = settings_.s;
+    }
+    Matrix d = Matrix::Identity(np * m, np * m);
+    for (Index i = 1; i < np; ++i)
+        d.block(i * m, (i - 1) * m, m, m) = -Matrix::Identity(m, m);
+    gq_ = g_.transpose() * qBar.asDiagonal();
+    h_ = gq_ * g_;
+    h_.diagonal() += rBar;
+    h_ += d.transpose() * sBar.asDiagonal() * d;
+    h_ = 0.5 * (h_ + h_.transpose()); // exactly symmetric, as the solver reads one triangle
+
+    // The cost is Uᵀ H U + 2 gᵀ U; minqp minimizes ½ xᵀ A x + bᵀ x, the same minimizer with
+    // A = H and b = g.
+    qp_ = std::make_unique<BoxQp>(h_, qpLowerBound(), qpUpperBound(), settings_.algorithm);
+}
+
+KoopmanMpc::~KoopmanMpc() = default;
+
+void KoopmanMpc::restart() { plan_.resize(0); }
+
+Vector KoopmanMpc::relift(const Matrix& y, const Matrix& u, Index k) const {
+    return predictor_.lift(predictor_.embedding.at(y, u, k));
+}
+
+Vector KoopmanMpc::linearTerm(const Vector& z, const Matrix& preview,
+                              const Vector& previousInput) const {
+    const Index n = predictor_.c.rows(), m = predictor_.b.cols(), np = settings_.horizon;
+    if (preview.rows() != np || preview.cols() != n)
+        throw InputError("MPC: the reference preview must be " + std::to_string(np) + " x " +
+                         std::to_string(n));
+    if (z.size() != predictor_.a.rows() || previousInput.size() != m)
+        throw InputError("MPC: the lifted state or the last input has the wrong size");
+    Vector error = f_ * z;
+    for (Index i = 0; i < np; ++i)
+        error.segment(i * n, n) -= preview.row(i).transpose();
+    Vector g = gq_ * error;
+    // −DᵀS̄e: e = [u_{k−1}; 0; …] reaches only the first block of Dᵀ (the identity).
+    g.head(m) -= settings_.s.cwiseProduct(previousInput);
+    return g;
+}
+
+MpcDecision KoopmanMpc::decide(const Vector& z, const Matrix& preview,
+                               const Vector& previousInput) {
+    const Index m = predictor_.b.cols(), np = settings_.horizon;
+    const Vector g = linearTerm(z, preview, previousInput);
+    // The shifted previous plan: what a late solve falls back on and where a solve starts.
+    Vector shifted(np * m);
+    if (plan_.size() != np * m) {
+        for (Index i = 0; i < np; ++i)
+            shifted.segment(i * m, m) = previousInput;
+    } else {
+        shifted.head((np - 1) * m) = plan_.tail((np - 1) * m);
+        shifted.tail(m) = plan_.tail(m);
+    }
+    shifted = shifted.cwiseMax(qpLowerBound()).cwiseMin(qpUpperBound());
+
+    const auto started = std::chrono::steady_clock::now();
+    BoxQp::Result solved = qp_->solve(g, shifted);
+    const auto stopped = std::chrono::steady_clock::now();
+
+    MpcDecision decision;
+    decision.solveSeconds = std::chrono::duration<double>(stopped - started).count();
+    if (!solved.ok) {
+        decision.late = true;
+        decision.failure = solved.failure;
+    } else if (decision.solveSeconds > settings_.budgetSeconds) {
+        decision.late = true;
+        decision.failure = "the solve took longer than its budget";
+    }
+    decision.plan = decision.late ? shifted : solved.x;
+    decision.u = decision.plan.head(m);
+    plan_ = decision.plan;
+    return decision;
+}
+
+Vector KoopmanMpc::qpLowerBound() const {
+    return settings_.uMin.replicate(settings_.horizon, 1);
+}
+
+Vector KoopmanMpc::qpUpperBound() const {
+    return settings_.uMax.replicate(settings_.horizon, 1);
+}
+
+} // namespace koopman

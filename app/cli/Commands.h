@@ -19,5 +19,6 @@ int runRigCommand(const QStringList& arguments);
 int runRecordCommand(const QStringList& arguments);
 int runExportCommand(const QStringList& arguments);
 int runMergeCommand(const QStringList& arguments);
+int runControlCommand(const QStringList& arguments);
 
 } // namespace kwcli

@@ -43,6 +43,8 @@ const Command kCommands[] = {
      kwcli::runExportCommand},
     {"rig", "serve a virtual rig (soft2d, soft3d) on a pseudo-terminal", false, kwcli::runRigCommand},
     {"record", "record a run from a rig on a serial port into a session", false, kwcli::runRecordCommand},
+    {"control", "closed-loop Koopman MPC of a virtual rig with a saved KLM, recorded", false,
+     kwcli::runControlCommand},
 };
 
 void printUsage(FILE* to) {

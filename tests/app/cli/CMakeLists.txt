@@ -76,3 +76,18 @@ foreach(plugin kw_basis_monomial kw_basis_hermite kw_model_linear kw_model_bilin
         add_dependencies(test_sweep_shard_cli ${plugin})
     endif()
 endforeach()
+
+# koopman-cli control (docs/control.md): KLMs fitted on excitation sessions of both virtual
+# arms track the shipped references (tracking NRMSE <= 0.10, no late solve), the recorded run
+# rescored from its file, the refusals.
+kw_add_test(test_control_cli SOURCES ControlCliTest.cpp LIBS nlohmann_json::nlohmann_json
+            LABELS app cli control TIMEOUT 600)
+target_compile_definitions(test_control_cli PRIVATE KW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+if(TARGET koopman-cli)
+    add_dependencies(test_control_cli koopman-cli)
+endif()
+foreach(plugin kw_basis_monomial kw_model_linear kw_model_bilinear)
+    if(TARGET ${plugin})
+        add_dependencies(test_control_cli ${plugin})
+    endif()
+endforeach()

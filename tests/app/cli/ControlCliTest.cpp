@@ -1,0 +1,233 @@
+// koopman-cli control end to end (docs/control.md): a KLM fitted on an excitation session of
+// each virtual arm (`simulate`, then `fit --save`) tracks every shipped reference of that arm
+// with tracking NRMSE <= 0.10 and no late solve at Ts; the NRMSE it prints is recomputed here
+// from the recorded run file alone (outputs against the ref_ aux columns, t >= settle); the
+// run's session.json entry says it was a control run with its model and weights; bad input
+// is refused on one line naming what is wrong.
+#include "CliRunner.h"
+#include "TestSupport.h"
+
+#include <QDir>
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace {
+
+struct Table {
+    std::vector<std::string> header;
+    std::vector<std::vector<double>> rows;
+    [[nodiscard]] std::size_t column(const std::string& name) const {
+        return std::size_t(std::find(header.begin(), header.end(), name) - header.begin());
+    }
+};
+
+Table readCsv(const QString& path) {
+    std::ifstream in(path.toStdString());
+    Table t;
+    std::string line;
+    std::getline(in, line);
+    std::stringstream head(line);
+    for (std::string cell; std::getline(head, cell, ',');)
+        t.header.push_back(cell);
+    while (std::getline(in, line)) {
+        std::stringstream row(line);
+        std::vector<double> values;
+        for (std::string cell; std::getline(row, cell, ',');)
+            values.push_back(std::stod(cell));
+        t.rows.push_back(values);
+    }
+    return t;
+}
+
+nlohmann::json readJson(const QString& path) {
+    std::ifstream in(path.toStdString());
+    return nlohmann::json::parse(in);
+}
+
+QString referenceFile(const char* name) {
+    return QStringLiteral(KW_SOURCE_DIR "/resources/references/") + QString::fromLatin1(name);
+}
+
+/// METHOD.md §10 from the recorded run: per output RMSE(y − r) / (max r − min r) over the
+/// rows with t >= settle, combined as sqrt(Σ²).
+double trackingNrmse(const Table& run, const std::vector<std::string>& outputs, double settle) {
+    double sum = 0.0;
+    for (const std::string& o : outputs) {
+        const std::size_t y = run.column(o), r = run.column("ref_" + o);
+        double se = 0.0, lo = INFINITY, hi = -INFINITY;
+        int count = 0;
+        for (const auto& row : run.rows) {
+            if (row[0] < settle - 1e-9)
+                continue;
+            se += (row[y] - row[r]) * (row[y] - row[r]);
+            lo = std::min(lo, row[r]);
+            hi = std::max(hi, row[r]);
+            ++count;
+        }
+        const double nrmse = std::sqrt(se / count) / (hi - lo);
+        sum += nrmse * nrmse;
+    }
+    return std::sqrt(sum);
+}
+
+} // namespace
+
+class ControlCliTest : public QObject {
+    Q_OBJECT
+
+    QTemporaryDir dir_;
+
+    QString path(const QString& name) const { return dir_.filePath(name); }
+
+    /// An excitation session of the arm and a KLM (monomial, degree 2, d = 1) fitted on it.
+    void fitModel(const QString& rig, const QString& model = QStringLiteral("linear")) {
+        const QString session = path(rig + QStringLiteral("-excitation"));
+        if (!QDir(session).exists()) {
+            const kwtest::CliRun sim =
+                kwtest::runKoopmanCli({QStringLiteral("simulate"), rig, QStringLiteral("--out"),
+                                       session},
+                                      120000, false);
+            QVERIFY2(sim.exitCode == 0, qPrintable(sim.err));
+        }
+        const kwtest::CliRun fit = kwtest::runKoopmanCli(
+            {QStringLiteral("fit"), session, QStringLiteral("--model"), model,
+             QStringLiteral("--basis"), QStringLiteral("monomial"), QStringLiteral("--degree"),
+             QStringLiteral("2"), QStringLiteral("--save"),
+             path(rig + QLatin1Char('-') + model + QStringLiteral(".json"))});
+        QVERIFY2(fit.exitCode == 0, qPrintable(fit.err));
+    }
+
+private slots:
+    void initTestCase() {
+        QVERIFY(dir_.isValid());
+        fitModel(QStringLiteral("soft2d"));
+        fitModel(QStringLiteral("soft3d"));
+    }
+
+    void tracksTheShippedReferences_data() {
+        QTest::addColumn<QString>("rig");
+        QTest::addColumn<QString>("reference");
+        QTest::newRow("soft2d steps") << "soft2d" << "soft2d-steps.csv";
+        QTest::newRow("soft2d sine") << "soft2d" << "soft2d-sine.csv";
+        QTest::newRow("soft3d steps") << "soft3d" << "soft3d-steps.csv";
+        QTest::newRow("soft3d circle") << "soft3d" << "soft3d-circle.csv";
+        QTest::newRow("soft3d figure-eight") << "soft3d" << "soft3d-figure8.csv";
+    }
+    void tracksTheShippedReferences() {
+        QFETCH(QString, rig);
+        QFETCH(QString, reference);
+        const QString ref = referenceFile(qPrintable(reference));
+        QVERIFY2(QFile::exists(ref), qPrintable(ref));
+        const QString session = path(rig + QStringLiteral("-control"));
+        const QString run = QString(reference).remove(QStringLiteral(".csv"));
+        const QString model = path(rig + QStringLiteral("-linear.json"));
+        const kwtest::CliRun control = kwtest::runKoopmanCli(
+            {QStringLiteral("control"), model, QStringLiteral("--virtual"), rig,
+             QStringLiteral("--reference"), ref, QStringLiteral("--session"), session,
+             QStringLiteral("--run"), run, QStringLiteral("--json")});
+        QVERIFY2(control.exitCode == 0, qPrintable(control.err));
+        const nlohmann::json out = nlohmann::json::parse(control.out.toStdString());
+        qInfo("%s %s: tracking NRMSE %.4f, solve ms median %.3f p99 %.3f max %.3f, late %d",
+              qPrintable(rig), qPrintable(reference), out.at("tracking_nrmse").get<double>(),
+              out.at("solve_ms").at("median").get<double>(),
+              out.at("solve_ms").at("p99").get<double>(),
+              out.at("solve_ms").at("max").get<double>(), out.at("late_solves").get<int>());
+        QCOMPARE(out.at("status").get<std::string>(), std::string("ok"));
+        QVERIFY(out.at("tracking_nrmse").get<double>() <= 0.10);
+        QCOMPARE(out.at("late_solves").get<int>(), 0);
+        QVERIFY(out.at("solve_ms").at("median").get<double>() <= 5.0);
+
+        // The run on disk: one row per reference row, the reference beside the outputs.
+        const Table refRows = readCsv(ref);
+        const Table recorded = readCsv(session + QStringLiteral("/runs/") + run +
+                                       QStringLiteral(".csv"));
+        QCOMPARE(out.at("samples").get<std::size_t>(), refRows.rows.size());
+        QCOMPARE(recorded.rows.size(), refRows.rows.size());
+        std::vector<std::string> outputs(refRows.header.begin() + 1, refRows.header.end());
+        for (std::size_t k = 0; k < refRows.rows.size(); ++k)
+            for (std::size_t j = 0; j < outputs.size(); ++j)
+                QCOMPARE(recorded.rows[k][recorded.column("ref_" + outputs[j])],
+                         refRows.rows[k][j + 1]);
+        const auto perOutput = out.at("tracking_nrmse_per_output");
+        QCOMPARE(perOutput.size(), outputs.size());
+        KW_EXPECT_NEAR(out.at("tracking_nrmse").get<double>(),
+                       trackingNrmse(recorded, outputs, 10.0), 1e-9);
+
+        // session.json says it was a control run, with what.
+        const nlohmann::json s = readJson(session + QStringLiteral("/session.json"));
+        const auto entry = std::find_if(s.at("runs").begin(), s.at("runs").end(),
+                                        [&](const nlohmann::json& r) {
+                                            return r.at("name") == run.toStdString();
+                                        });
+        QVERIFY(entry != s.at("runs").end());
+        const nlohmann::json& rec = entry->at("recording");
+        QCOMPARE(rec.at("kind").get<std::string>(), std::string("control"));
+        QCOMPARE(rec.at("complete").get<bool>(), true);
+        QCOMPARE(rec.at("control").at("model").get<std::string>(), model.toStdString());
+        QCOMPARE(rec.at("control").at("horizon").get<int>(), 10);
+        QCOMPARE(rec.at("control").at("r").at(0).get<double>(), 0.01);
+        KW_EXPECT_NEAR(rec.at("control").at("tracking_nrmse").get<double>(),
+                       out.at("tracking_nrmse").get<double>(), 1e-15);
+        // And the session opens as one.
+        const kwtest::CliRun open =
+            kwtest::runKoopmanCli({QStringLiteral("session"), session}, 120000, false);
+        QVERIFY2(open.exitCode == 0, qPrintable(open.err));
+    }
+
+    void refusesWhatItCanNotDo_data() {
+        QTest::addColumn<QStringList>("change");
+        QTest::addColumn<QString>("mentions");
+        QTest::newRow("port") << QStringList{"--port", "/dev/null"} << "not yet";
+        QTest::newRow("bilinear model") << QStringList{"model=soft2d-bilinear.json"} << "B(z)";
+        QTest::newRow("wrong rig") << QStringList{"--virtual", "soft3d"} << "channel";
+        QTest::newRow("unknown rig") << QStringList{"--virtual", "soft9d"} << "soft9d";
+        QTest::newRow("excitation session")
+            << QStringList{"session=soft2d-excitation"} << "session.json";
+        QTest::newRow("reference of the other arm")
+            << QStringList{"reference=soft3d-circle.csv"} << "row 1";
+        QTest::newRow("bad qp") << QStringList{"--qp", "simplex"} << "quickqp";
+    }
+    void refusesWhatItCanNotDo() {
+        QFETCH(QStringList, change);
+        QFETCH(QString, mentions);
+        fitModel(QStringLiteral("soft2d"), QStringLiteral("bilinear"));
+        QString model = path(QStringLiteral("soft2d-linear.json"));
+        QString reference = referenceFile("soft2d-sine.csv");
+        QString session = path(QStringLiteral("refused"));
+        QStringList extra;
+        for (const QString& c : change) {
+            if (c.startsWith(QStringLiteral("model=")))
+                model = path(c.mid(6));
+            else if (c.startsWith(QStringLiteral("reference=")))
+                reference = referenceFile(qPrintable(c.mid(10)));
+            else if (c.startsWith(QStringLiteral("session=")))
+                session = path(c.mid(8));
+            else
+                extra << c;
+        }
+        QStringList args{QStringLiteral("control"), model, QStringLiteral("--reference"),
+                         reference, QStringLiteral("--session"), session, QStringLiteral("--run"),
+                         QStringLiteral("refused")};
+        if (!extra.contains(QStringLiteral("--virtual")))
+            args << QStringLiteral("--virtual") << QStringLiteral("soft2d");
+        args << extra;
+        const kwtest::CliRun r = kwtest::runKoopmanCli(args);
+        QVERIFY(!r.crashed && !r.timedOut);
+        QVERIFY2(r.exitCode != 0, qPrintable(r.out));
+        QCOMPARE(r.errLines().size(), 1);
+        QVERIFY2(r.err.contains(mentions), qPrintable(r.err));
+        // Nothing was recorded into the excitation session.
+        const nlohmann::json s = readJson(path(QStringLiteral("soft2d-excitation/session.json")));
+        QCOMPARE(s.at("runs").size(), std::size_t(1));
+    }
+};
+
+QTEST_GUILESS_MAIN(ControlCliTest)
+#include "ControlCliTest.moc"

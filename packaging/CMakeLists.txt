@@ -10,6 +10,9 @@ install(FILES koopman-workbench.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/app
 install(FILES ${KW_APPSTREAM_ID}.metainfo.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
 install(DIRECTORY "${CMAKE_SOURCE_DIR}/resources/demo-session" DESTINATION ${KW_DATA_SUBDIR}
         PATTERN "__pycache__" EXCLUDE)
+# The reference trajectories of koopman-cli control (docs/control.md), with their generator.
+install(DIRECTORY "${CMAKE_SOURCE_DIR}/resources/references" DESTINATION ${KW_DATA_SUBDIR}
+        PATTERN "__pycache__" EXCLUDE)
 
 # The icon: the SVG as the scalable one, and PNGs at the hicolor sizes rendered from it at
 # build time by Qt's own SVG renderer (no rasterizer beyond the Qt the GUI builds against).

@@ -20,17 +20,20 @@ namespace kwcli {
 namespace {
 
 void addControlOptions(QCommandLineParser& p) {
-    addModelCommandArguments(p, QStringLiteral("control"), QStringLiteral(
-        "Closed-loop Koopman MPC (METHOD.md section 10, docs/control.md) with a saved Koopman\n"
-        "linear model on a virtual rig, simulated in lock-step (as fast as it computes). Each\n"
-        "sample relifts from the measured outputs, plans N_p inputs within the rig's input\n"
-        "range by a box-constrained QP (ALGLIB minqp) and applies the first. The run is\n"
-        "recorded into a session (inputs applied, outputs measured, aux = pressures and the\n"
-        "reference as ref_<output>); a new DIR becomes a control session of that rig.\n"
-        "Weights are in the model's scaled units: Q = q I, R = r I, S = s I."));
+    addModelCommandArguments(
+        p, QStringLiteral("control"),
+        QStringLiteral(
+            "Closed-loop Koopman MPC (METHOD.md section 10, docs/control.md) with a saved Koopman\n"
+            "linear model (a bilinear one by one SQP step a sample) on a virtual rig, simulated\n"
+            "in lock-step (as fast as it computes). Each sample relifts from the measured\n"
+            "outputs, plans N_p inputs within the rig's input range by a box-constrained QP\n"
+            "(ALGLIB minqp) and applies the first. The run is\n"
+            "recorded into a session (inputs applied, outputs measured, aux = pressures and the\n"
+            "reference as ref_<output>); a new DIR becomes a control session of that rig.\n"
+            "Weights are in the model's scaled units: Q = q I, R = r I, S = s I."));
     const auto add = [&p](const char* name, const char* help, const char* value) {
-        p.addOption({QString::fromLatin1(name), QString::fromLatin1(help),
-                     QString::fromLatin1(value)});
+        p.addOption(
+            {QString::fromLatin1(name), QString::fromLatin1(help), QString::fromLatin1(value)});
     };
     add("virtual", "The virtual rig to control: soft2d or soft3d.", "RIG");
     add("port", "A rig on a serial port (not yet: refused).", "PATH");
@@ -41,11 +44,12 @@ void addControlOptions(QCommandLineParser& p) {
     add("horizon", "Prediction horizon N_p in samples (default 10).", "NP");
     add("q", "Output weight q (default 1).", "Q");
     add("r", "Input weight r (default 0.01).", "R");
-    add("s", "Input-rate weight s (default 1; smaller lets a three-chamber arm oscillate).",
-        "S");
+    add("s", "Input-rate weight s (default 1; smaller lets a three-chamber arm oscillate).", "S");
     add("settle", "Tracking NRMSE is scored from t >= SEC (default 10).", "SEC");
-    add("duration", "Length of the run in seconds (default: the reference's; its last value is "
-        "held past its end).", "SEC");
+    add("duration",
+        "Length of the run in seconds (default: the reference's; its last value is "
+        "held past its end).",
+        "SEC");
     add("seed", "Seed of the virtual rig's sensor noise (default 0).", "S");
     add("qp", "minqp algorithm: quickqp (default), bleic, dense-aul, dense-ipm.", "ALGO");
     addJsonOption(p);
@@ -121,8 +125,8 @@ int runControlCommand(const QStringList& arguments) {
         throw CliError(std::string("--virtual: ") + e.what());
     }
     try {
-        mpc = std::make_unique<koopman::KoopmanMpc>(
-            koopman::linearPredictorOf(saved), koopman::mpcSettingsFor(saved, *rig, weights));
+        mpc = std::make_unique<koopman::KoopmanMpc>(koopman::liftedPredictorOf(saved),
+                                                    koopman::mpcSettingsFor(saved, *rig, weights));
     } catch (const std::exception& e) {
         throw CliError(modelFile + ": " + e.what());
     }
@@ -134,10 +138,11 @@ int runControlCommand(const QStringList& arguments) {
     }
     if (parser.isSet(QStringLiteral("duration"))) {
         const double duration = doubleOption(parser, QStringLiteral("duration"), 0.0, 1e-9, 1e7);
-        plan.samples = static_cast<koopman::Index>(
-            std::max(1.0, std::round(duration / rig->samplePeriod())));
+        plan.samples =
+            static_cast<koopman::Index>(std::max(1.0, std::round(duration / rig->samplePeriod())));
     }
-    plan.details = {{"model", modelPath.toStdString()}, {"reference", referenceFile},
+    plan.details = {{"model", modelPath.toStdString()},
+                    {"reference", referenceFile},
                     {"rig", "virtual " + rigName + ", lock-step"}};
 
     koopman::ControlOutcome outcome;
@@ -151,8 +156,7 @@ int runControlCommand(const QStringList& arguments) {
     } else {
         std::printf("tracking NRMSE %s over %lld samples from t >= %g s; solve ms median %.3f "
                     "p99 %.3f max %.3f; %lld late of %lld -> %s\n",
-                    outcome.trackingNrmse ? std::to_string(*outcome.trackingNrmse).c_str()
-                                          : "null",
+                    outcome.trackingNrmse ? std::to_string(*outcome.trackingNrmse).c_str() : "null",
                     static_cast<long long>(outcome.scored), plan.settle, outcome.medianMs,
                     outcome.p99Ms, outcome.maxMs, static_cast<long long>(outcome.lateSolves),
                     static_cast<long long>(outcome.solves),

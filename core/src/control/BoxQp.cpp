@@ -26,12 +26,7 @@ void copy(const Vector& from, alglib::real_1d_array& to) {
 BoxQp::BoxQp(const Matrix& h, const Vector& lo, const Vector& hi, QpAlgorithm algorithm)
     : state_(std::make_unique<State>()), n_(h.rows()) {
     alglib::minqpcreate(n_, state_->qp);
-    alglib::real_2d_array quadratic;
-    quadratic.setlength(n_, n_);
-    for (Index i = 0; i < n_; ++i)
-        for (Index j = 0; j < n_; ++j)
-            quadratic[i][j] = h(i, j);
-    alglib::minqpsetquadraticterm(state_->qp, quadratic, true);
+    setHessian(h);
     alglib::real_1d_array lower, upper;
     copy(lo, lower);
     copy(hi, upper);
@@ -60,6 +55,15 @@ BoxQp::BoxQp(const Matrix& h, const Vector& lo, const Vector& hi, QpAlgorithm al
 
 BoxQp::~BoxQp() = default;
 
+void BoxQp::setHessian(const Matrix& h) {
+    alglib::real_2d_array quadratic;
+    quadratic.setlength(n_, n_);
+    for (Index i = 0; i < n_; ++i)
+        for (Index j = 0; j < n_; ++j)
+            quadratic[i][j] = h(i, j);
+    alglib::minqpsetquadraticterm(state_->qp, quadratic, true);
+}
+
 BoxQp::Result BoxQp::solve(const Vector& g, const Vector& start) {
     Result result;
     try {
@@ -75,8 +79,8 @@ BoxQp::Result BoxQp::solve(const Vector& g, const Vector& start) {
     }
     result.termination = static_cast<int>(state_->report.terminationtype);
     if (result.termination <= 0) {
-        result.failure = "ALGLIB minqp stopped with terminationtype " +
-                         std::to_string(result.termination);
+        result.failure =
+            "ALGLIB minqp stopped with terminationtype " + std::to_string(result.termination);
         return result;
     }
     result.x = Eigen::Map<const Vector>(state_->x.getcontent(), n_);

@@ -26,6 +26,8 @@ public:
     BoxQp(const BoxQp&) = delete;
     BoxQp& operator=(const BoxQp&) = delete;
 
+    /// Replaces H (a KBM's controller forms it again every sample).
+    void setHessian(const Matrix& h);
     [[nodiscard]] Result solve(const Vector& g, const Vector& start);
 
 private:

@@ -58,8 +58,8 @@ double percentile(std::vector<double> sorted, double fraction) {
         return 0.0;
     std::sort(sorted.begin(), sorted.end());
     // Nearest rank: the smallest value with at least `fraction` of the samples at or below it.
-    const auto rank = static_cast<std::size_t>(
-        std::ceil(fraction * static_cast<double>(sorted.size())));
+    const auto rank =
+        static_cast<std::size_t>(std::ceil(fraction * static_cast<double>(sorted.size())));
     return sorted[std::clamp<std::size_t>(rank, 1, sorted.size()) - 1];
 }
 
@@ -71,12 +71,13 @@ double median(std::vector<double> v) {
     return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
 }
 
-std::vector<double> toStd(const Vector& v) { return {v.data(), v.data() + v.size()}; }
+std::vector<double> toStd(const Vector& v) {
+    return {v.data(), v.data() + v.size()};
+}
 
 } // namespace
 
-MpcSettings mpcSettingsFor(const SavedModel& saved, const Rig& rig,
-                           const ControlWeights& weights) {
+MpcSettings mpcSettingsFor(const SavedModel& saved, const Rig& rig, const ControlWeights& weights) {
     requireSameNames(saved.inputs, rig.inputs(), "input", rig.name());
     requireSameNames(saved.outputs, rig.outputs(), "output", rig.name());
     const double ts = saved.samplePeriod > 0.0 ? saved.samplePeriod : rig.samplePeriod();
@@ -117,7 +118,7 @@ std::vector<std::optional<double>> trackingNrmsePerOutput(const Matrix& y, const
 
 ControlOutcome runClosedLoop(Rig& rig, const SavedModel& saved, KoopmanMpc& mpc,
                              const Reference& reference, const ControlRunPlan& plan) {
-    const LinearPredictor& model = mpc.predictor();
+    const LiftedPredictor& model = mpc.predictor();
     const Index n = model.c.rows(), m = model.b.cols(), d = model.embedding.delays;
     if (reference.values.cols() != n)
         throw InputError("the reference has " + std::to_string(reference.values.cols()) +
@@ -166,9 +167,8 @@ ControlOutcome runClosedLoop(Rig& rig, const SavedModel& saved, KoopmanMpc& mpc,
             Vector planned = previous;
             if (k >= d) {
                 const Vector z = mpc.relift(y, u, k);
-                const MpcDecision decision =
-                    mpc.decide(z, saved.scaling.scaleOutputs(reference.preview(k, horizon)),
-                               previous);
+                const MpcDecision decision = mpc.decide(
+                    z, saved.scaling.scaleOutputs(reference.preview(k, horizon)), previous);
                 planned = decision.u;
                 solveMs.push_back(1e3 * decision.solveSeconds);
                 outcome.lateSolves += decision.late ? 1 : 0;

@@ -11,27 +11,30 @@
 
 namespace koopman {
 
-LinearPredictor linearPredictorOf(const SavedModel& saved) {
+LiftedPredictor liftedPredictorOf(const SavedModel& saved) {
     const std::string& id = saved.modelId;
     const auto* lifted = dynamic_cast<const LiftedKoopmanModel*>(saved.model.get());
-    if (id == "bilinear")
-        throw RefusedError("model '" + id + "': Koopman MPC needs a Koopman linear model (KLM); "
-                           "a bilinear model's input enters through B(z), so its prediction is "
-                           "not linear in the plan (refit it as a linear model)");
     if (id == "nonlinear")
-        throw RefusedError("model '" + id + "': Koopman MPC needs a Koopman linear model (KLM); "
-                           "a nonlinear model is nonlinear in u (refit it as a linear model)");
-    if (id != "linear")
-        throw RefusedError("model '" + id + "': Koopman MPC needs a Koopman linear model (KLM)");
+        throw RefusedError("model '" + id +
+                           "': Koopman MPC needs a Koopman linear or bilinear "
+                           "model; a nonlinear model is nonlinear in u (refit it as a linear "
+                           "model)");
+    if (id != "linear" && id != "bilinear")
+        throw RefusedError("model '" + id +
+                           "': Koopman MPC needs a Koopman linear or bilinear model");
     if (!lifted)
-        throw RefusedError("model 'linear' was fitted on the kernel route and keeps no explicit "
-                           "A and B: Koopman MPC needs them (refit with a smaller basis)");
+        throw RefusedError("model '" + id +
+                           "' was fitted on the kernel route and keeps no "
+                           "explicit A and B: Koopman MPC needs them (refit with a smaller "
+                           "basis)");
     if (!lifted->fitted())
-        throw RefusedError("model 'linear' is not fitted");
-    LinearPredictor p;
+        throw RefusedError("model '" + id + "' is not fitted");
+    LiftedPredictor p;
     p.a = lifted->a();
     p.b = lifted->b();
     p.c = lifted->c();
+    if (id == "bilinear")
+        p.h = lifted->h();
     p.embedding = lifted->embedding();
     // The model's own ψ (a copy of its shared basis), so the controller lifts exactly as the
     // model was fitted.
@@ -55,8 +58,8 @@ const char* toString(QpAlgorithm algorithm) {
 }
 
 QpAlgorithm qpAlgorithmFromString(const std::string& name) {
-    for (QpAlgorithm a : {QpAlgorithm::QuickQp, QpAlgorithm::Bleic, QpAlgorithm::DenseAul,
-                          QpAlgorithm::DenseIpm})
+    for (QpAlgorithm a :
+         {QpAlgorithm::QuickQp, QpAlgorithm::Bleic, QpAlgorithm::DenseAul, QpAlgorithm::DenseIpm})
         if (name == toString(a))
             return a;
     throw InputError("unknown QP algorithm '" + name +
@@ -83,10 +86,15 @@ void checkWeights(const char* name, const Vector& w, Index size) {
         throw InputError(std::string("MPC weight ") + name + " must be finite and >= 0");
 }
 
-void check(const LinearPredictor& p, const MpcSettings& s) {
+void check(const LiftedPredictor& p, const MpcSettings& s) {
     const Index n = p.c.rows(), m = p.b.cols(), N = p.a.rows();
     if (p.a.cols() != N || p.b.rows() != N || p.c.cols() != N || n < 1 || m < 1)
         throw InputError("MPC: the predictor's A, B and C do not agree in shape");
+    if (!p.h.empty() && static_cast<Index>(p.h.size()) != m)
+        throw InputError("MPC: a bilinear predictor needs one H_i per input");
+    for (const Matrix& hi : p.h)
+        if (hi.rows() != N || hi.cols() != N)
+            throw InputError("MPC: the bilinear predictor's H_i are not N x N");
     if (p.embedding.outputs != n || p.embedding.inputs != m || !p.lift)
         throw InputError("MPC: the predictor's delay embedding does not match C and B");
     if (s.horizon < 1 || s.horizon > 1000)
@@ -107,7 +115,7 @@ void check(const LinearPredictor& p, const MpcSettings& s) {
 
 } // namespace
 
-KoopmanMpc::KoopmanMpc(LinearPredictor predictor, MpcSettings settings)
+KoopmanMpc::KoopmanMpc(LiftedPredictor predictor, MpcSettings settings)
     : predictor_(std::move(predictor)), settings_(std::move(settings)) {
     check(predictor_, settings_);
     const Matrix& a = predictor_.a;
@@ -129,21 +137,12 @@ KoopmanMpc::KoopmanMpc(LinearPredictor predictor, MpcSettings settings)
             g_.block(i * n, j * m, n, m) = cPowers[i - j] * b;
     }
 
-    // Q̄, R̄, S̄ block diagonal; D the first difference (Δu_i = u_i − u_{i−1}, u_{−1} in e).
-    Vector qBar(np * n), rBar(np * m), sBar(np * m);
-    for (Index i = 0; i < np; ++i) {
-        qBar.segment(i * n, n) = settings_.q;
-        rBar.segment(i * m, m) = settings_.r;
-        sBar.segment(i * m, m) = settings_.s;
-    }
-    Matrix d = Matrix::Identity(np * m, np * m);
+    // D the first difference (Δu_i = u_i − u_{i−1}, u_{−1} in e).
+    // (For a KBM these are its linearization at the origin, until the first sample's.)
+    d_ = Matrix::Identity(np * m, np * m);
     for (Index i = 1; i < np; ++i)
-        d.block(i * m, (i - 1) * m, m, m) = -Matrix::Identity(m, m);
-    gq_ = g_.transpose() * qBar.asDiagonal();
-    h_ = gq_ * g_;
-    h_.diagonal() += rBar;
-    h_ += d.transpose() * sBar.asDiagonal() * d;
-    h_ = 0.5 * (h_ + h_.transpose()); // exactly symmetric, as the solver reads one triangle
+        d_.block(i * m, (i - 1) * m, m, m) = -Matrix::Identity(m, m);
+    formHessian();
 
     // The cost is Uᵀ H U + 2 gᵀ U; minqp minimizes ½ xᵀ A x + bᵀ x, the same minimizer with
     // A = H and b = g.
@@ -152,7 +151,61 @@ KoopmanMpc::KoopmanMpc(LinearPredictor predictor, MpcSettings settings)
 
 KoopmanMpc::~KoopmanMpc() = default;
 
-void KoopmanMpc::restart() { plan_.resize(0); }
+void KoopmanMpc::formHessian() {
+    const Index np = settings_.horizon;
+    // Q̄, R̄, S̄ block diagonal.
+    const Vector qBar = settings_.q.replicate(np, 1);
+    const Vector rBar = settings_.r.replicate(np, 1);
+    const Vector sBar = settings_.s.replicate(np, 1);
+    gq_ = g_.transpose() * qBar.asDiagonal();
+    h_ = gq_ * g_;
+    h_.diagonal() += rBar;
+    h_ += d_.transpose() * sBar.asDiagonal() * d_;
+    h_ = 0.5 * (h_ + h_.transpose()); // exactly symmetric, as the solver reads one triangle
+}
+
+void KoopmanMpc::linearize(const Vector& z, const Vector& nominal) {
+    const LiftedPredictor& p = predictor_;
+    if (!p.bilinear())
+        throw InputError("MPC: linearize() is for a bilinear predictor");
+    const Index n = p.c.rows(), m = p.b.cols(), N = p.a.rows(), np = settings_.horizon;
+    if (z.size() != N || nominal.size() != np * m)
+        throw InputError("MPC: the lifted state or the nominal plan has the wrong size");
+    // The nominal rollout z̄_{j+1} = A z̄_j + Σ_i ū_{j,i} H_i z̄_j + B ū_j, and its Jacobians
+    // A_j = ∂z̄_{j+1}/∂z̄_j, B_j = ∂z̄_{j+1}/∂ū_j.
+    std::vector<Matrix> aj(static_cast<std::size_t>(np)), bj(static_cast<std::size_t>(np));
+    Vector zBar = z;
+    Vector yBar(np * n);
+    for (Index j = 0; j < np; ++j) {
+        const Vector uj = nominal.segment(j * m, m);
+        Matrix& a = aj[std::size_t(j)];
+        Matrix& b = bj[std::size_t(j)];
+        a = p.a;
+        b = p.b;
+        for (Index i = 0; i < m; ++i) {
+            a += uj(i) * p.h[std::size_t(i)];
+            b.col(i) += p.h[std::size_t(i)] * zBar;
+        }
+        zBar = a * zBar + p.b * uj; // = A z̄ + Σ ū_i H_i z̄ + B ū
+        yBar.segment(j * n, n) = p.c * zBar;
+    }
+    // G(i, j) = C A_{i−1} ⋯ A_{j+1} B_j for j < i (0-based: row block i holds ŷ_{k+i+1}).
+    g_ = Matrix::Zero(np * n, np * m);
+    for (Index j = 0; j < np; ++j) {
+        Matrix carried = bj[std::size_t(j)];
+        for (Index i = j; i < np; ++i) {
+            g_.block(i * n, j * m, n, m) = p.c * carried;
+            if (i + 1 < np)
+                carried = aj[std::size_t(i + 1)] * carried;
+        }
+    }
+    offset_ = yBar - g_ * nominal;
+    formHessian();
+}
+
+void KoopmanMpc::restart() {
+    plan_.resize(0);
+}
 
 Vector KoopmanMpc::relift(const Matrix& y, const Matrix& u, Index k) const {
     return predictor_.lift(predictor_.embedding.at(y, u, k));
@@ -166,7 +219,9 @@ Vector KoopmanMpc::linearTerm(const Vector& z, const Matrix& preview,
                          std::to_string(n));
     if (z.size() != predictor_.a.rows() || previousInput.size() != m)
         throw InputError("MPC: the lifted state or the last input has the wrong size");
-    Vector error = f_ * z;
+    Vector error = predictor_.bilinear() ? offset_ : Vector(f_ * z);
+    if (error.size() != np * n)
+        throw InputError("MPC: a bilinear predictor plans only after linearize()");
     for (Index i = 0; i < np; ++i)
         error.segment(i * n, n) -= preview.row(i).transpose();
     Vector g = gq_ * error;
@@ -178,7 +233,6 @@ Vector KoopmanMpc::linearTerm(const Vector& z, const Matrix& preview,
 MpcDecision KoopmanMpc::decide(const Vector& z, const Matrix& preview,
                                const Vector& previousInput) {
     const Index m = predictor_.b.cols(), np = settings_.horizon;
-    const Vector g = linearTerm(z, preview, previousInput);
     // The shifted previous plan: what a late solve falls back on and where a solve starts.
     Vector shifted(np * m);
     if (plan_.size() != np * m) {
@@ -191,6 +245,12 @@ MpcDecision KoopmanMpc::decide(const Vector& z, const Matrix& preview,
     shifted = shifted.cwiseMax(qpLowerBound()).cwiseMin(qpUpperBound());
 
     const auto started = std::chrono::steady_clock::now();
+    if (predictor_.bilinear()) {
+        // One SQP step: the model linearized along the shifted plan, the QP formed again.
+        linearize(z, shifted);
+        qp_->setHessian(h_);
+    }
+    const Vector g = linearTerm(z, preview, previousInput);
     BoxQp::Result solved = qp_->solve(g, shifted);
     const auto stopped = std::chrono::steady_clock::now();
 

@@ -40,8 +40,10 @@ Reference readReferenceCsv(const std::filesystem::path& file, const ChannelList&
         std::string got;
         for (const std::string& h : table.header)
             got += (got.empty() ? "" : ",") + h;
-        throw InputError(display + ": row 1: the header must be '" + expected + "' (the model's "
-                         "outputs in order), not '" + printable(got) + "'");
+        throw InputError(display + ": row 1: the header must be '" + expected +
+                         "' (the model's "
+                         "outputs in order), not '" +
+                         printable(got) + "'");
     }
     const Matrix& v = table.values;
     for (Index k = 0; k < v.rows(); ++k) {

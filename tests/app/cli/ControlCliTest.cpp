@@ -1,9 +1,9 @@
 // koopman-cli control end to end (docs/control.md): a KLM fitted on an excitation session of
 // each virtual arm (`simulate`, then `fit --save`) tracks every shipped reference of that arm
-// with tracking NRMSE <= 0.10 and no late solve at Ts; the NRMSE it prints is recomputed here
-// from the recorded run file alone (outputs against the ref_ aux columns, t >= settle); the
-// run's session.json entry says it was a control run with its model and weights; bad input
-// is refused on one line naming what is wrong.
+// with tracking NRMSE <= 0.10 and no late solve at Ts, and so does the finger's KBM; the NRMSE it
+// prints is recomputed here from the recorded run file alone (outputs against the ref_ aux columns,
+// t >= settle); the run's session.json entry says it was a control run with its model and weights;
+// bad input is refused on one line naming what is wrong.
 #include "CliRunner.h"
 #include "TestSupport.h"
 
@@ -90,10 +90,8 @@ class ControlCliTest : public QObject {
     void fitModel(const QString& rig, const QString& model = QStringLiteral("linear")) {
         const QString session = path(rig + QStringLiteral("-excitation"));
         if (!QDir(session).exists()) {
-            const kwtest::CliRun sim =
-                kwtest::runKoopmanCli({QStringLiteral("simulate"), rig, QStringLiteral("--out"),
-                                       session},
-                                      120000, false);
+            const kwtest::CliRun sim = kwtest::runKoopmanCli(
+                {QStringLiteral("simulate"), rig, QStringLiteral("--out"), session}, 120000, false);
             QVERIFY2(sim.exitCode == 0, qPrintable(sim.err));
         }
         const kwtest::CliRun fit = kwtest::runKoopmanCli(
@@ -109,34 +107,55 @@ private slots:
         QVERIFY(dir_.isValid());
         fitModel(QStringLiteral("soft2d"));
         fitModel(QStringLiteral("soft3d"));
+        fitModel(QStringLiteral("soft2d"), QStringLiteral("bilinear"));
     }
 
     void tracksTheShippedReferences_data() {
         QTest::addColumn<QString>("rig");
         QTest::addColumn<QString>("reference");
-        QTest::newRow("soft2d steps") << "soft2d" << "soft2d-steps.csv";
-        QTest::newRow("soft2d sine") << "soft2d" << "soft2d-sine.csv";
-        QTest::newRow("soft3d steps") << "soft3d" << "soft3d-steps.csv";
-        QTest::newRow("soft3d circle") << "soft3d" << "soft3d-circle.csv";
-        QTest::newRow("soft3d figure-eight") << "soft3d" << "soft3d-figure8.csv";
+        QTest::addColumn<QString>("model");
+        QTest::newRow("soft2d steps") << "soft2d"
+                                      << "soft2d-steps.csv"
+                                      << "linear";
+        QTest::newRow("soft2d sine") << "soft2d"
+                                     << "soft2d-sine.csv"
+                                     << "linear";
+        QTest::newRow("soft3d steps") << "soft3d"
+                                      << "soft3d-steps.csv"
+                                      << "linear";
+        QTest::newRow("soft3d circle") << "soft3d"
+                                       << "soft3d-circle.csv"
+                                       << "linear";
+        QTest::newRow("soft3d figure-eight") << "soft3d"
+                                             << "soft3d-figure8.csv"
+                                             << "linear";
+        // The KBM by one SQP step a sample: the finger only (on the arm it is not reliable,
+        // docs/control.md).
+        QTest::newRow("soft2d steps, KBM") << "soft2d"
+                                           << "soft2d-steps.csv"
+                                           << "bilinear";
+        QTest::newRow("soft2d sine, KBM") << "soft2d"
+                                          << "soft2d-sine.csv"
+                                          << "bilinear";
     }
     void tracksTheShippedReferences() {
         QFETCH(QString, rig);
         QFETCH(QString, reference);
+        QFETCH(QString, model);
         const QString ref = referenceFile(qPrintable(reference));
         QVERIFY2(QFile::exists(ref), qPrintable(ref));
-        const QString session = path(rig + QStringLiteral("-control"));
+        const QString session = path(rig + QLatin1Char('-') + model + QStringLiteral("-control"));
         const QString run = QString(reference).remove(QStringLiteral(".csv"));
-        const QString model = path(rig + QStringLiteral("-linear.json"));
+        const QString modelFile = path(rig + QLatin1Char('-') + model + QStringLiteral(".json"));
         const kwtest::CliRun control = kwtest::runKoopmanCli(
-            {QStringLiteral("control"), model, QStringLiteral("--virtual"), rig,
+            {QStringLiteral("control"), modelFile, QStringLiteral("--virtual"), rig,
              QStringLiteral("--reference"), ref, QStringLiteral("--session"), session,
              QStringLiteral("--run"), run, QStringLiteral("--json")});
         QVERIFY2(control.exitCode == 0, qPrintable(control.err));
         const nlohmann::json out = nlohmann::json::parse(control.out.toStdString());
-        qInfo("%s %s: tracking NRMSE %.4f, solve ms median %.3f p99 %.3f max %.3f, late %d",
-              qPrintable(rig), qPrintable(reference), out.at("tracking_nrmse").get<double>(),
-              out.at("solve_ms").at("median").get<double>(),
+        qInfo("%s %s %s: tracking NRMSE %.4f, solve ms median %.3f p99 %.3f max %.3f, late %d",
+              qPrintable(model), qPrintable(rig), qPrintable(reference),
+              out.at("tracking_nrmse").get<double>(), out.at("solve_ms").at("median").get<double>(),
               out.at("solve_ms").at("p99").get<double>(),
               out.at("solve_ms").at("max").get<double>(), out.at("late_solves").get<int>());
         QCOMPARE(out.at("status").get<std::string>(), std::string("ok"));
@@ -146,8 +165,8 @@ private slots:
 
         // The run on disk: one row per reference row, the reference beside the outputs.
         const Table refRows = readCsv(ref);
-        const Table recorded = readCsv(session + QStringLiteral("/runs/") + run +
-                                       QStringLiteral(".csv"));
+        const Table recorded =
+            readCsv(session + QStringLiteral("/runs/") + run + QStringLiteral(".csv"));
         QCOMPARE(out.at("samples").get<std::size_t>(), refRows.rows.size());
         QCOMPARE(recorded.rows.size(), refRows.rows.size());
         std::vector<std::string> outputs(refRows.header.begin() + 1, refRows.header.end());
@@ -162,15 +181,15 @@ private slots:
 
         // session.json says it was a control run, with what.
         const nlohmann::json s = readJson(session + QStringLiteral("/session.json"));
-        const auto entry = std::find_if(s.at("runs").begin(), s.at("runs").end(),
-                                        [&](const nlohmann::json& r) {
-                                            return r.at("name") == run.toStdString();
-                                        });
+        const auto entry =
+            std::find_if(s.at("runs").begin(), s.at("runs").end(), [&](const nlohmann::json& r) {
+                return r.at("name") == run.toStdString();
+            });
         QVERIFY(entry != s.at("runs").end());
         const nlohmann::json& rec = entry->at("recording");
         QCOMPARE(rec.at("kind").get<std::string>(), std::string("control"));
         QCOMPARE(rec.at("complete").get<bool>(), true);
-        QCOMPARE(rec.at("control").at("model").get<std::string>(), model.toStdString());
+        QCOMPARE(rec.at("control").at("model").get<std::string>(), modelFile.toStdString());
         QCOMPARE(rec.at("control").at("horizon").get<int>(), 10);
         QCOMPARE(rec.at("control").at("r").at(0).get<double>(), 0.01);
         KW_EXPECT_NEAR(rec.at("control").at("tracking_nrmse").get<double>(),
@@ -185,7 +204,8 @@ private slots:
         QTest::addColumn<QStringList>("change");
         QTest::addColumn<QString>("mentions");
         QTest::newRow("port") << QStringList{"--port", "/dev/null"} << "not yet";
-        QTest::newRow("bilinear model") << QStringList{"model=soft2d-bilinear.json"} << "B(z)";
+        QTest::newRow("nonlinear model")
+            << QStringList{"model=soft2d-nonlinear.json"} << "nonlinear in u";
         QTest::newRow("wrong rig") << QStringList{"--virtual", "soft3d"} << "channel";
         QTest::newRow("unknown rig") << QStringList{"--virtual", "soft9d"} << "soft9d";
         QTest::newRow("excitation session")
@@ -197,7 +217,7 @@ private slots:
     void refusesWhatItCanNotDo() {
         QFETCH(QStringList, change);
         QFETCH(QString, mentions);
-        fitModel(QStringLiteral("soft2d"), QStringLiteral("bilinear"));
+        fitModel(QStringLiteral("soft2d"), QStringLiteral("nonlinear"));
         QString model = path(QStringLiteral("soft2d-linear.json"));
         QString reference = referenceFile("soft2d-sine.csv");
         QString session = path(QStringLiteral("refused"));
@@ -212,9 +232,10 @@ private slots:
             else
                 extra << c;
         }
-        QStringList args{QStringLiteral("control"), model, QStringLiteral("--reference"),
-                         reference, QStringLiteral("--session"), session, QStringLiteral("--run"),
-                         QStringLiteral("refused")};
+        QStringList args{QStringLiteral("control"),     model,
+                         QStringLiteral("--reference"), reference,
+                         QStringLiteral("--session"),   session,
+                         QStringLiteral("--run"),       QStringLiteral("refused")};
         if (!extra.contains(QStringLiteral("--virtual")))
             args << QStringLiteral("--virtual") << QStringLiteral("soft2d");
         args << extra;

@@ -2,7 +2,8 @@
 // controller: the condensed F and G against a direct rollout of the model, the plan with
 // inactive bounds against −H⁻¹g (Hessian and linear term assembled here term by term from the
 // cost, solved by Eigen's LDLT), the KKT conditions with active bounds, a scalar model's
-// first move derived by hand, the late-solve fallback and the refusal of other models.
+// first move derived by hand, the late-solve fallback, the KBM's SQP linearization against
+// its rollout and finite differences, and the refusal of other models.
 #include "TestSupport.h"
 
 #include "koopman/Error.h"
@@ -22,11 +23,11 @@ namespace {
 
 /// A stable lifted model with n = 2, m = 2, d = 1 (q = n(d+1) + m·d = 6) and a lifting that
 /// is not the identity (ψ(ζ) = [ζ; tanh ζ₁; 1], N = 8).
-koopman::LinearPredictor testPredictor(unsigned seed) {
+koopman::LiftedPredictor testPredictor(unsigned seed) {
     std::mt19937 gen(seed);
     std::uniform_real_distribution<double> uni(-1.0, 1.0);
     const Index N = 8, n = 2, m = 2;
-    koopman::LinearPredictor p;
+    koopman::LiftedPredictor p;
     p.a = Matrix::NullaryExpr(N, N, [&] { return uni(gen); });
     p.a *= 0.9 / p.a.eigenvalues().cwiseAbs().maxCoeff();
     p.b = Matrix::NullaryExpr(N, m, [&] { return uni(gen); });
@@ -55,7 +56,7 @@ koopman::MpcSettings settings(int horizon, double bound) {
 /// The cost's Hessian and linear term assembled from its definition, sample by sample:
 /// J(U) = Σ_i (ŷ_i − r_i)ᵀQ(ŷ_i − r_i) + u_{i−1}ᵀR u_{i−1} + Δu_{i−1}ᵀS Δu_{i−1}, with ŷ_i
 /// from the rollout (affine in U: ŷ_i = P_i z + Σ_j M_ij u_j). J = UᵀHU + 2gᵀU + c.
-void costTerms(const koopman::LinearPredictor& p, const koopman::MpcSettings& s, const Vector& z,
+void costTerms(const koopman::LiftedPredictor& p, const koopman::MpcSettings& s, const Vector& z,
                const Matrix& preview, const Vector& uPrev, Matrix& h, Vector& g) {
     const Index n = p.c.rows(), m = p.b.cols(), np = s.horizon;
     h = Matrix::Zero(np * m, np * m);
@@ -88,6 +89,14 @@ void costTerms(const koopman::LinearPredictor& p, const koopman::MpcSettings& s,
     }
 }
 
+/// D: Δu_i = u_i − u_{i−1} for m = 2 inputs over `horizon` samples (u_{−1} left out).
+Matrix difference(int horizon) {
+    Matrix d = Matrix::Identity(horizon * 2, horizon * 2);
+    for (int i = 1; i < horizon; ++i)
+        d.block(i * 2, (i - 1) * 2, 2, 2) = -Matrix::Identity(2, 2);
+    return d;
+}
+
 Matrix randomPreview(int horizon, unsigned seed) {
     std::mt19937 gen(seed);
     std::uniform_real_distribution<double> uni(-0.8, 0.8);
@@ -101,7 +110,7 @@ class KoopmanMpcTest : public QObject {
 
 private slots:
     void condensedPredictionMatchesRollout() {
-        const koopman::LinearPredictor p = testPredictor(1);
+        const koopman::LiftedPredictor p = testPredictor(1);
         koopman::KoopmanMpc mpc(p, settings(7, 1.0));
         std::mt19937 gen(2);
         std::uniform_real_distribution<double> uni(-1.0, 1.0);
@@ -130,7 +139,7 @@ private slots:
     void inactiveBoundsGiveTheUnconstrainedMinimizer() {
         QFETCH(QString, algorithm);
         QFETCH(double, tol);
-        const koopman::LinearPredictor p = testPredictor(3);
+        const koopman::LiftedPredictor p = testPredictor(3);
         koopman::MpcSettings s = settings(10, 1e6);
         s.algorithm = koopman::qpAlgorithmFromString(algorithm.toStdString());
         koopman::KoopmanMpc mpc(p, s);
@@ -160,7 +169,7 @@ private slots:
     }
     void activeBoundsSatisfyKkt() {
         QFETCH(QString, algorithm);
-        const koopman::LinearPredictor p = testPredictor(5);
+        const koopman::LiftedPredictor p = testPredictor(5);
         koopman::MpcSettings s = settings(10, 0.05);
         s.algorithm = koopman::qpAlgorithmFromString(algorithm.toStdString());
         koopman::KoopmanMpc mpc(p, s);
@@ -199,7 +208,7 @@ private slots:
         // z_{k+1} = 0.9 z + 0.5 u, y = z, N_p = 1: J(u) = q(0.9 z + 0.5 u − r)² + R u² +
         // S(u − u_prev)², so J'(u) = 0 gives u = (q·0.5·(r − 0.9 z) + S u_prev)/(q·0.25 + R + S).
         // With z = 0.2, r = 1, q = 1, R = 0.01, S = 1, u_prev = 0.1: 0.51 / 1.26.
-        koopman::LinearPredictor p;
+        koopman::LiftedPredictor p;
         p.a = Matrix::Constant(1, 1, 0.9);
         p.b = Matrix::Constant(1, 1, 0.5);
         p.c = Matrix::Constant(1, 1, 1.0);
@@ -226,7 +235,7 @@ private slots:
     void warmStartShiftsThePreviousPlan() {
         // A late solve applies the previous plan's next input: with a budget no solve can
         // meet, the first decision falls back on u_prev held, the later ones on the shift.
-        const koopman::LinearPredictor p = testPredictor(7);
+        const koopman::LiftedPredictor p = testPredictor(7);
         koopman::MpcSettings s = settings(5, 1.0);
         s.budgetSeconds = 1e-15;
         koopman::KoopmanMpc mpc(p, s);
@@ -242,7 +251,7 @@ private slots:
     void boundsClipTheFallbackPlan() {
         // u_prev outside the (scaled) range: the fallback plan is clipped into it, so a late
         // solve never asks the rig for a duty the controller's own bounds forbid.
-        const koopman::LinearPredictor p = testPredictor(9);
+        const koopman::LiftedPredictor p = testPredictor(9);
         koopman::MpcSettings s = settings(3, 0.5);
         s.budgetSeconds = 1e-15;
         koopman::KoopmanMpc mpc(p, s);
@@ -254,9 +263,10 @@ private slots:
     void refusesOtherModels_data() {
         QTest::addColumn<QString>("id");
         QTest::addColumn<QString>("reason");
-        QTest::newRow("kbm") << "bilinear" << "B(z)";
-        QTest::newRow("knm") << "nonlinear" << "nonlinear in u";
-        QTest::newRow("ssm") << "ssm" << "Koopman linear model";
+        QTest::newRow("knm") << "nonlinear"
+                             << "nonlinear in u";
+        QTest::newRow("ssm") << "ssm"
+                             << "Koopman linear or bilinear model";
     }
     void refusesOtherModels() {
         QFETCH(QString, id);
@@ -264,7 +274,7 @@ private slots:
         koopman::SavedModel saved;
         saved.modelId = id.toStdString();
         try {
-            (void)koopman::linearPredictorOf(saved);
+            (void)koopman::liftedPredictorOf(saved);
             QFAIL("accepted");
         } catch (const koopman::RefusedError& e) {
             QVERIFY2(QString::fromUtf8(e.what()).contains(reason), e.what());
@@ -272,8 +282,80 @@ private slots:
         }
     }
 
+    void bilinearWithoutHIsTheLinearController() {
+        // A KBM whose H_i vanish is the KLM: the same plans, sample after sample (the SQP
+        // step's linearization is then exact).
+        const koopman::LiftedPredictor linear = testPredictor(13);
+        koopman::LiftedPredictor bilinear = linear;
+        bilinear.h.assign(2, Matrix::Zero(8, 8));
+        koopman::KoopmanMpc a(linear, settings(6, 0.3)), b(bilinear, settings(6, 0.3));
+        Vector z = Vector::LinSpaced(8, -0.4, 0.7), u = Vector::Zero(2);
+        for (int k = 0; k < 5; ++k) {
+            const Matrix preview = randomPreview(6, 20 + k);
+            const koopman::MpcDecision da = a.decide(z, preview, u);
+            const koopman::MpcDecision db = b.decide(z, preview, u);
+            QVERIFY(!da.late && !db.late);
+            for (Index i = 0; i < da.plan.size(); ++i)
+                KW_EXPECT_NEAR(db.plan(i), da.plan(i), 1e-9);
+            u = da.u;
+            z = linear.a * z + linear.b * u;
+        }
+    }
+
+    void bilinearLinearizationMatchesTheRollout() {
+        // Along a nominal plan Ū the offset and G reproduce the bilinear rollout's outputs
+        // (w + G Ū = Ȳ) and its derivatives (central differences); the Hessian is
+        // GᵀQ̄G + R̄ + DᵀS̄D of that G.
+        koopman::LiftedPredictor p = testPredictor(15);
+        std::mt19937 gen(16);
+        std::uniform_real_distribution<double> uni(-0.2, 0.2);
+        p.h.assign(2, Matrix());
+        for (Matrix& h : p.h)
+            h = Matrix::NullaryExpr(8, 8, [&] { return uni(gen); });
+        const int np = 5;
+        koopman::KoopmanMpc mpc(p, settings(np, 1.0));
+        const Vector z = Vector::LinSpaced(8, -0.6, 0.5);
+        const Vector nominal = Vector::NullaryExpr(np * 2, [&] { return 2.0 * uni(gen); });
+        const auto rollout = [&](const Vector& plan) {
+            Vector state = z, y(np * 2);
+            for (Index j = 0; j < np; ++j) {
+                const Vector u = plan.segment(j * 2, 2);
+                Vector next = p.a * state + p.b * u;
+                for (Index i = 0; i < 2; ++i)
+                    next += u(i) * (p.h[std::size_t(i)] * state);
+                state = next;
+                y.segment(j * 2, 2) = p.c * state;
+            }
+            return y;
+        };
+        mpc.linearize(z, nominal);
+        const Vector yBar = rollout(nominal);
+        const Vector reproduced = mpc.offset() + mpc.g() * nominal;
+        for (Index i = 0; i < yBar.size(); ++i)
+            KW_EXPECT_NEAR(reproduced(i), yBar(i), 1e-12);
+        const double step = 1e-6;
+        for (Index j = 0; j < nominal.size(); ++j) {
+            Vector up = nominal, down = nominal;
+            up(j) += step;
+            down(j) -= step;
+            const Vector derivative = (rollout(up) - rollout(down)) / (2 * step);
+            for (Index i = 0; i < derivative.size(); ++i)
+                QVERIFY2(std::abs(mpc.g()(i, j) - derivative(i)) < 1e-7,
+                         qPrintable(QStringLiteral("G(%1,%2) = %3, finite difference %4")
+                                        .arg(i)
+                                        .arg(j)
+                                        .arg(mpc.g()(i, j))
+                                        .arg(derivative(i))));
+        }
+        // settings(): q = 1.5, r = 0.02, s = 0.7 on every channel.
+        Matrix expected =
+            1.5 * mpc.g().transpose() * mpc.g() + 0.7 * difference(np).transpose() * difference(np);
+        expected.diagonal().array() += 0.02;
+        QVERIFY((mpc.hessian() - expected).cwiseAbs().maxCoeff() < 1e-12);
+    }
+
     void badSettingsAreRefused() {
-        const koopman::LinearPredictor p = testPredictor(11);
+        const koopman::LiftedPredictor p = testPredictor(11);
         koopman::MpcSettings s = settings(0, 1.0);
         QVERIFY_THROWS_EXCEPTION(koopman::InputError, koopman::KoopmanMpc(p, s));
         s = settings(5, 1.0);

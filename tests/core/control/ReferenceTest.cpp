@@ -46,13 +46,13 @@ private slots:
     void badFilesAreNamed_data() {
         QTest::addColumn<QString>("text");
         QTest::addColumn<QStringList>("mentions");
-        QTest::newRow("outputs out of order")
-            << "t,tip_y,tip_x\n0,1,2\n" << QStringList{"row 1", "t,tip_x,tip_y"};
+        QTest::newRow("outputs out of order") << "t,tip_y,tip_x\n0,1,2\n"
+                                              << QStringList{"row 1", "t,tip_x,tip_y"};
         QTest::newRow("no t column") << "time,tip_x,tip_y\n0,1,2\n" << QStringList{"row 1"};
-        QTest::newRow("t off the grid")
-            << "t,tip_x,tip_y\n0,1,2\n0.15,1,2\n" << QStringList{"row 3", "column 't'"};
-        QTest::newRow("not a number")
-            << "t,tip_x,tip_y\n0,1,2\n0.1,abc,2\n" << QStringList{"row 3", "tip_x"};
+        QTest::newRow("t off the grid") << "t,tip_x,tip_y\n0,1,2\n0.15,1,2\n"
+                                        << QStringList{"row 3", "column 't'"};
+        QTest::newRow("not a number") << "t,tip_x,tip_y\n0,1,2\n0.1,abc,2\n"
+                                      << QStringList{"row 3", "tip_x"};
         QTest::newRow("NaN") << "t,tip_x,tip_y\n0,nan,2\n" << QStringList{"row 2", "tip_x"};
         QTest::newRow("ragged") << "t,tip_x,tip_y\n0,1\n" << QStringList{"row 2"};
         QTest::newRow("header only") << "t,tip_x,tip_y\n" << QStringList{};
@@ -74,9 +74,8 @@ private slots:
     }
 
     void missingFileIsNamed() {
-        QVERIFY_THROWS_EXCEPTION(koopman::InputError,
-                                 (void)koopman::readReferenceCsv("/nonexistent/ref.csv", kOutputs,
-                                                                 0.1));
+        QVERIFY_THROWS_EXCEPTION(koopman::InputError, (void)koopman::readReferenceCsv(
+                                                          "/nonexistent/ref.csv", kOutputs, 0.1));
     }
 };
 

@@ -38,9 +38,9 @@ struct ControlWeights {
 struct ControlRunPlan {
     std::filesystem::path session; ///< created from the rig when it has no session.json
     std::string run;
-    Index samples = 0;             ///< 0: as many as the reference has
-    double settle = 10.0;          ///< s: tracking is scored from t ≥ settle
-    std::uint64_t seed = 0;        ///< of the rig's sensor noise
+    Index samples = 0;      ///< 0: as many as the reference has
+    double settle = 10.0;   ///< s: tracking is scored from t ≥ settle
+    std::uint64_t seed = 0; ///< of the rig's sensor noise
     /// What the run's `recording.control` entry says besides the weights and the results
     /// (the model's and the reference's files).
     nlohmann::json details = nlohmann::json::object();
@@ -48,12 +48,12 @@ struct ControlRunPlan {
 
 /// @brief What a run did (CONTRACT.md's control JSON).
 struct ControlOutcome {
-    std::optional<double> trackingNrmse;              ///< null when a reference range is 0
+    std::optional<double> trackingNrmse; ///< null when a reference range is 0
     std::vector<std::optional<double>> perOutput;
-    Index samples = 0;                                ///< recorded
-    Index scored = 0;                                 ///< samples with t ≥ settle
+    Index samples = 0; ///< recorded
+    Index scored = 0;  ///< samples with t ≥ settle
     Index solves = 0;
-    double medianMs = 0.0, p99Ms = 0.0, maxMs = 0.0;  ///< per-sample solve times
+    double medianMs = 0.0, p99Ms = 0.0, maxMs = 0.0; ///< per-sample solve times
     Index lateSolves = 0;
     std::string status = "ok";
     std::filesystem::path runFile;
@@ -71,8 +71,7 @@ struct ControlOutcome {
 /// error. Throws InputError for a session that can not take the run (RecordingStore's
 /// messages) or a bad plan.
 [[nodiscard]] ControlOutcome runClosedLoop(Rig& rig, const SavedModel& saved, KoopmanMpc& mpc,
-                                           const Reference& reference,
-                                           const ControlRunPlan& plan);
+                                           const Reference& reference, const ControlRunPlan& plan);
 
 /// Tracking NRMSE of METHOD.md §10 over rows `first` … of y and r (K x n): §7's NRMSE with
 /// the reference in place of the measurement (its range the denominator), per output.

@@ -10,27 +10,31 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace koopman {
 
 struct SavedModel;
 class BoxQp;
 
-/// @brief The linear predictor the controller plans with: z_{k+1} = A z_k + B u_k,
-/// ŷ_k = C z_k, and the lifting z = ψ(ζ) of the delay embedding ζ (METHOD.md §3, §5).
-struct LinearPredictor {
-    Matrix a; ///< N x N
-    Matrix b; ///< N x m
-    Matrix c; ///< n x N
+/// @brief The lifted model the controller plans with: z_{k+1} = A z_k + Σ_i u_{k,i} H_i z_k +
+/// B u_k, ŷ_k = C z_k, and the lifting z = ψ(ζ) of the delay embedding ζ (METHOD.md §3, §5,
+/// §6). A KLM has no H_i; a KBM's are linearized along the previous plan every sample.
+struct LiftedPredictor {
+    Matrix a;              ///< N x N
+    Matrix b;              ///< N x m
+    Matrix c;              ///< n x N
+    std::vector<Matrix> h; ///< the KBM's H_i (m of N x N); empty for a KLM
     DelayEmbedding embedding;
     std::function<Vector(const Vector&)> lift; ///< ζ (q) -> z (N)
+
+    [[nodiscard]] bool bilinear() const { return !h.empty(); }
 };
 
-/// The predictor of a saved Koopman linear model, its lifting the model's own ψ. Throws
-/// RefusedError naming the model for anything else: a KBM (its input enters through B(z), so
-/// the prediction is not linear in U), a KNM (nonlinear in u), the SSM (not a lifted model) and
-/// a KLM on the kernel route (it keeps no explicit A and B).
-[[nodiscard]] LinearPredictor linearPredictorOf(const SavedModel& saved);
+/// The predictor of a saved Koopman linear or bilinear model, its lifting the model's own ψ.
+/// Throws RefusedError naming the model for anything else: a KNM (nonlinear in u), the SSM
+/// (not a lifted model) and a model on the kernel route (it keeps no explicit A and B).
+[[nodiscard]] LiftedPredictor liftedPredictorOf(const SavedModel& saved);
 
 /// The minqp algorithm a controller uses (docs/control.md says which is the default, and why).
 enum class QpAlgorithm { QuickQp, Bleic, DenseAul, DenseIpm };
@@ -40,12 +44,12 @@ enum class QpAlgorithm { QuickQp, Bleic, DenseAul, DenseIpm };
 
 /// @brief The controller's choices, in scaled units. Weights are diagonals (Q: n, R and S: m).
 struct MpcSettings {
-    int horizon = 10;     ///< N_p
-    Vector q;             ///< output weights (n); METHOD.md's default I
-    Vector r;             ///< input weights (m); default 0.01
-    Vector s;             ///< input-rate weights (m); default 1
-    Vector uMin;          ///< lowest input (m), scaled
-    Vector uMax;          ///< highest input (m), scaled
+    int horizon = 10; ///< N_p
+    Vector q;         ///< output weights (n); METHOD.md's default I
+    Vector r;         ///< input weights (m); default 0.01
+    Vector s;         ///< input-rate weights (m); default 1
+    Vector uMin;      ///< lowest input (m), scaled
+    Vector uMax;      ///< highest input (m), scaled
     QpAlgorithm algorithm = QpAlgorithm::QuickQp;
     double budgetSeconds = 0.1; ///< a solve taking longer is late
 };
@@ -64,18 +68,23 @@ struct MpcDecision {
     std::string failure;       ///< why, when late
 };
 
-/// @brief The controller: F, G and the Hessian formed once from the predictor; per sample only
-/// the linear term changes.
+/// @brief The controller. For a KLM, F, G and the Hessian are formed once from the predictor
+/// and per sample only the linear term changes. For a KBM every sample takes one SQP step: the
+/// model is rolled out along the shifted previous plan Ū and linearized there (A_j = A +
+/// Σ_i ū_{j,i} H_i, B_j = B + [H_1 z̄_j … H_m z̄_j]), giving Ŷ ≈ w + G U with w = Ȳ − G Ū in
+/// place of F z_k, and G, H formed again.
 ///
 /// The cost over U = [u_k; …; u_{k+N_p−1}] is
-/// Σ_i (ŷ_{k+i} − r_{k+i})ᵀ Q (ŷ_{k+i} − r_{k+i}) + u_{k+i−1}ᵀ R u_{k+i−1} + Δu_{k+i−1}ᵀ S Δu_{k+i−1}
-/// = Uᵀ H U + 2 gᵀ U + const, with Ŷ = F z_k + G U, H = GᵀQ̄G + R̄ + DᵀS̄D and
-/// g = GᵀQ̄ (F z_k − r̄) − DᵀS̄ e, e = [u_{k−1}; 0; …] (D the first-difference matrix).
+///   Σ_i (ŷ_{k+i} − r_{k+i})ᵀ Q (ŷ_{k+i} − r_{k+i})
+///       + u_{k+i−1}ᵀ R u_{k+i−1} + Δu_{k+i−1}ᵀ S Δu_{k+i−1}
+///   = Uᵀ H U + 2 gᵀ U + const,
+/// with Ŷ = F z_k + G U, H = GᵀQ̄G + R̄ + DᵀS̄D, g = GᵀQ̄ (F z_k − r̄) − DᵀS̄ e,
+/// e = [u_{k−1}; 0; …] and D the first-difference matrix.
 class KoopmanMpc {
 public:
     /// Throws InputError for a horizon < 1, weights of the wrong length or negative, a bound
     /// pair with min > max, or matrices whose shapes do not agree.
-    KoopmanMpc(LinearPredictor predictor, MpcSettings settings);
+    KoopmanMpc(LiftedPredictor predictor, MpcSettings settings);
     ~KoopmanMpc();
     KoopmanMpc(const KoopmanMpc&) = delete;
     KoopmanMpc& operator=(const KoopmanMpc&) = delete;
@@ -84,15 +93,20 @@ public:
     [[nodiscard]] const Matrix& g() const { return g_; }       ///< (N_p·n) x (N_p·m)
     [[nodiscard]] const Matrix& hessian() const { return h_; } ///< (N_p·m) x (N_p·m)
     [[nodiscard]] const MpcSettings& settings() const { return settings_; }
-    [[nodiscard]] const LinearPredictor& predictor() const { return predictor_; }
+    [[nodiscard]] const LiftedPredictor& predictor() const { return predictor_; }
 
     /// z_k = ψ(ζ_k) from the rows of measured outputs y (K x n) and applied inputs u (K x m),
     /// scaled; k ≥ d (DelayEmbedding::at).
     [[nodiscard]] Vector relift(const Matrix& y, const Matrix& u, Index k) const;
     /// The linear term g for state z, the reference preview (N_p x n: r_{k+1} … r_{k+N_p})
-    /// and the last applied input.
+    /// and the last applied input. For a KBM, of the last linearize() (z is not used).
     [[nodiscard]] Vector linearTerm(const Vector& z, const Matrix& preview,
                                     const Vector& previousInput) const;
+    /// KBM only: rolls the model out from z along `nominal` (N_p·m) and sets G, the offset w
+    /// and the Hessian of the linearization there. Throws InputError for a KLM.
+    void linearize(const Vector& z, const Vector& nominal);
+    /// w of the last linearize(): the predicted outputs minus G times the nominal plan.
+    [[nodiscard]] const Vector& offset() const { return offset_; }
 
     /// Plans from z_k and applies the first input; warm-started from the previous plan shifted
     /// by one sample (the last input repeated). Before the first call the previous plan holds
@@ -105,12 +119,15 @@ public:
 private:
     [[nodiscard]] Vector qpLowerBound() const; ///< uMin over the horizon
     [[nodiscard]] Vector qpUpperBound() const;
+    void formHessian(); ///< h_ and gq_ from g_ and the weights
 
-    LinearPredictor predictor_;
+    LiftedPredictor predictor_;
     MpcSettings settings_;
     Matrix f_, g_, h_;
-    Matrix gq_;      ///< Gᵀ Q̄, the part of g that multiplies the predicted error
-    Vector plan_;    ///< the previous plan (empty before the first decision)
+    Matrix gq_;     ///< Gᵀ Q̄, the part of g that multiplies the predicted error
+    Matrix d_;      ///< the first-difference matrix D
+    Vector offset_; ///< KBM: w = Ȳ − G Ū of the last linearization
+    Vector plan_;   ///< the previous plan (empty before the first decision)
     std::unique_ptr<BoxQp> qp_;
 };
 

@@ -200,6 +200,30 @@ private slots:
         QVERIFY2(open.exitCode == 0, qPrintable(open.err));
     }
 
+    void durationHoldsTheReferencesLastValue() {
+        // --duration past the reference's end: the run is that long, and the reference it
+        // recorded (and tracked) holds the last row's value (METHOD.md §10).
+        const QString ref = referenceFile("soft2d-sine.csv");
+        const QString session = path(QStringLiteral("duration"));
+        const kwtest::CliRun r = kwtest::runKoopmanCli(
+            {QStringLiteral("control"), path(QStringLiteral("soft2d-linear.json")),
+             QStringLiteral("--virtual"), QStringLiteral("soft2d"), QStringLiteral("--reference"),
+             ref, QStringLiteral("--session"), session, QStringLiteral("--run"),
+             QStringLiteral("longer"), QStringLiteral("--duration"), QStringLiteral("90"),
+             QStringLiteral("--settle"), QStringLiteral("20"), QStringLiteral("--json")});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        const nlohmann::json out = nlohmann::json::parse(r.out.toStdString());
+        QCOMPARE(out.at("samples").get<int>(), 900);
+        const Table refRows = readCsv(ref);
+        const Table recorded = readCsv(session + QStringLiteral("/runs/longer.csv"));
+        QCOMPARE(recorded.rows.size(), std::size_t(900));
+        const std::size_t column = recorded.column("ref_angle");
+        for (std::size_t k = refRows.rows.size(); k < recorded.rows.size(); ++k)
+            QCOMPARE(recorded.rows[k][column], refRows.rows.back()[1]);
+        KW_EXPECT_NEAR(out.at("tracking_nrmse").get<double>(),
+                       trackingNrmse(recorded, {"angle"}, 20.0), 1e-9);
+    }
+
     void refusesWhatItCanNotDo_data() {
         QTest::addColumn<QStringList>("change");
         QTest::addColumn<QString>("mentions");

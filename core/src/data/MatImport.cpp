@@ -192,30 +192,29 @@ void checkFinite(const Element& e, const char* name, const Matrix& m) {
                                  detail::formatNumber(m(r, c)) + " is not a finite number");
 }
 
-std::vector<Element> elementsOf(matvar_t* var, const std::string& varPlace,
-                                const std::string& name) {
-    std::vector<Element> elements;
-    const std::size_t count = elementCount(var);
-    for (std::size_t i = 0; i < count; ++i) {
-        Element e;
-        if (var->class_type == MAT_C_CELL) {
-            e.place = varPlace + ", element " + std::to_string(i + 1) + " (" + name + "{" +
-                      std::to_string(i + 1) + "})";
-            e.structVar = Mat_VarGetCell(var, static_cast<int>(i));
-            if (e.structVar == nullptr || e.structVar->class_type != MAT_C_STRUCT)
-                throw InputError(e.place + ": not a struct (each element needs fields t, u, y)");
-            if (elementCount(e.structVar) != 1)
-                throw InputError(e.place + ": a " + shapeOf(e.structVar) +
-                                 " struct array, expected one struct");
-        } else {
-            e.place = varPlace + ", element " + std::to_string(i + 1) + " (" + name + "(" +
-                      std::to_string(i + 1) + "))";
-            e.structVar = var;
-            e.index = i;
-        }
-        elements.push_back(e);
+/// Element `i` of `train` / `val`, made when it is read: a struct array may declare millions
+/// of elements with no fields at all (nothing for the structure check to weigh), and naming
+/// each of them up front took 50 s and gigabytes before the first one was found empty (a fuzz
+/// finding). Read one at a time, the first such element fails at once.
+Element elementAt(matvar_t* var, std::size_t i, const std::string& varPlace,
+                  const std::string& name) {
+    Element e;
+    if (var->class_type == MAT_C_CELL) {
+        e.place = varPlace + ", element " + std::to_string(i + 1) + " (" + name + "{" +
+                  std::to_string(i + 1) + "})";
+        e.structVar = Mat_VarGetCell(var, static_cast<int>(i));
+        if (e.structVar == nullptr || e.structVar->class_type != MAT_C_STRUCT)
+            throw InputError(e.place + ": not a struct (each element needs fields t, u, y)");
+        if (elementCount(e.structVar) != 1)
+            throw InputError(e.place + ": a " + shapeOf(e.structVar) +
+                             " struct array, expected one struct");
+    } else {
+        e.place = varPlace + ", element " + std::to_string(i + 1) + " (" + name + "(" +
+                  std::to_string(i + 1) + "))";
+        e.structVar = var;
+        e.index = i;
     }
-    return elements;
+    return e;
 }
 
 std::string runName(const std::string& prefix, std::size_t i, std::size_t count) {
@@ -260,13 +259,13 @@ void readVariable(matvar_t* var, const char* variable, const std::string& runPre
         throw InputError(varPlace +
                          ": expected a cell array of structs or a struct array, not a MATLAB " +
                          className(var->class_type));
-    const std::vector<Element> elements = elementsOf(var, varPlace, variable);
-    if (elements.empty())
+    const std::size_t count = elementCount(var);
+    if (count == 0)
         throw InputError(varPlace + ": holds no elements");
-    for (std::size_t i = 0; i < elements.size(); ++i) {
-        const Element& e = elements[i];
+    for (std::size_t i = 0; i < count; ++i) {
+        const Element e = elementAt(var, i, varPlace, variable);
         Run run;
-        run.name = runName(runPrefix, i, elements.size());
+        run.name = runName(runPrefix, i, count);
         run.role = role;
         run.t = timeField(e);
         run.u = matrixField(e, "u", run.t.size());

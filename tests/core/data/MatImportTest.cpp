@@ -296,6 +296,19 @@ private slots:
             QCOMPARE(int(koopman::loadSession(seeds / seed).runs.size()), 3);
     }
 
+    void aStructArrayWithoutFieldsFailsAtItsFirstElement() {
+        // fuzz_mat in CI: a struct array declaring millions of elements and no fields weighs
+        // nothing in the structure check. The reader named every element before reading one
+        // (50 s and gigabytes for 1e8); this file declares 2^31 - 1, which that reader could
+        // not even hold. Elements are read one at a time now: the first one has no 't'.
+        const fs::path file =
+            kwtest::dataDir() / "bad" / "fuzz" / "mat" / "struct-array-of-2e9-without-fields.mat";
+        const QString m = kwtest::inputErrorOf([&] { (void)koopman::loadSession(file); });
+        QVERIFY2(m.contains("struct-array-of-2e9-without-fields.mat") &&
+                     m.contains("element 1 (train(1)): no field 't'"),
+                 qPrintable(m));
+    }
+
     void withoutALevelFiveHeaderIsRefusedBeforeMatio() {
         // fuzz_mat in CI: a 3.6 KB file whose header text was lost. libmatio tried it as a v4
         // file and touched 1.9 GB for 1.7 s; it is refused at once now.

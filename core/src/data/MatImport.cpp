@@ -192,6 +192,22 @@ void checkFinite(const Element& e, const char* name, const Matrix& m) {
                                  detail::formatNumber(m(r, c)) + " is not a finite number");
 }
 
+/// libmatio can leave a struct it failed to read half made: a field count with no names and
+/// no data (a fuzz finding, 253,955 fields claimed by a cell's struct), which its own field
+/// lookup then dereferences. Refused here, before any lookup.
+void requireReadableStruct(const matvar_t* s, const std::string& place) {
+    const unsigned fields = Mat_VarGetNumberOfFields(const_cast<matvar_t*>(s));
+    if (fields == 0)
+        return; // no fields: the lookup finds none and says which is missing
+    char* const* names = Mat_VarGetStructFieldnames(s);
+    bool readable = names != nullptr && (s->data != nullptr || elementCount(s) == 0);
+    for (unsigned f = 0; readable && f < fields; ++f)
+        readable = names[f] != nullptr;
+    if (!readable)
+        throw InputError(place + ": its " + std::to_string(fields) +
+                         " fields could not be read: the file is damaged");
+}
+
 /// Element `i` of `train` / `val`, made when it is read: a struct array may declare millions
 /// of elements with no fields at all (nothing for the structure check to weigh), and naming
 /// each of them up front took 50 s and gigabytes before the first one was found empty (a fuzz
@@ -208,11 +224,13 @@ Element elementAt(matvar_t* var, std::size_t i, const std::string& varPlace,
         if (elementCount(e.structVar) != 1)
             throw InputError(e.place + ": a " + shapeOf(e.structVar) +
                              " struct array, expected one struct");
+        requireReadableStruct(e.structVar, e.place);
     } else {
         e.place = varPlace + ", element " + std::to_string(i + 1) + " (" + name + "(" +
                   std::to_string(i + 1) + "))";
         e.structVar = var;
         e.index = i;
+        requireReadableStruct(var, e.place);
     }
     return e;
 }

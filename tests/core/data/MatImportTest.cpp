@@ -309,6 +309,17 @@ private slots:
                  qPrintable(m));
     }
 
+    void aStructWhoseFieldsMatioCouldNotReadIsRefused() {
+        // fuzz_mat: a cell whose struct claims 253,955 fields, left by libmatio without names
+        // or data; its own field lookup crashed on it (SIGSEGV in release builds).
+        const fs::path file =
+            kwtest::dataDir() / "bad" / "fuzz" / "mat" / "cell-struct-with-unread-fields.mat";
+        const QString m = kwtest::inputErrorOf([&] { (void)koopman::loadSession(file); });
+        QVERIFY2(m.contains("cell-struct-with-unread-fields.mat") &&
+                     m.contains("element 1 (train{1}): its 253955 fields could not be read"),
+                 qPrintable(m));
+    }
+
     void withoutALevelFiveHeaderIsRefusedBeforeMatio() {
         // fuzz_mat in CI: a 3.6 KB file whose header text was lost. libmatio tried it as a v4
         // file and touched 1.9 GB for 1.7 s; it is refused at once now.

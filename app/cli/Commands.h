@@ -20,5 +20,6 @@ int runRecordCommand(const QStringList& arguments);
 int runExportCommand(const QStringList& arguments);
 int runMergeCommand(const QStringList& arguments);
 int runControlCommand(const QStringList& arguments);
+int runReferenceCommand(const QStringList& arguments);
 
 } // namespace kwcli

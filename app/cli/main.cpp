@@ -45,6 +45,8 @@ const Command kCommands[] = {
     {"record", "record a run from a rig on a serial port into a session", false, kwcli::runRecordCommand},
     {"control", "closed-loop Koopman MPC of a virtual rig with a saved KLM, recorded", false,
      kwcli::runControlCommand},
+    {"reference", "write a reference trajectory for control inside a model's training range",
+     false, kwcli::runReferenceCommand},
 };
 
 void printUsage(FILE* to) {

@@ -200,6 +200,82 @@ private slots:
         QVERIFY2(open.exitCode == 0, qPrintable(open.err));
     }
 
+    void generatedReferencesAreTrackedAndKeptInsideTheTrainingRange_data() {
+        QTest::addColumn<QString>("rig");
+        QTest::addColumn<QString>("shape");
+        QTest::newRow("soft2d steps") << "soft2d" << "steps";
+        QTest::newRow("soft2d sine") << "soft2d" << "sine";
+        QTest::newRow("soft3d circle") << "soft3d" << "circle";
+        QTest::newRow("soft3d figure-eight") << "soft3d" << "figure8";
+    }
+    void generatedReferencesAreTrackedAndKeptInsideTheTrainingRange() {
+        // `reference` with its defaults, for a model fitted on an excitation run of the arm:
+        // inside the range the model saw, no warning, and `control` tracks it as well as the
+        // shipped references.
+        QFETCH(QString, rig);
+        QFETCH(QString, shape);
+        const QString model = path(rig + QStringLiteral("-linear.json"));
+        const QString ref = path(rig + QLatin1Char('-') + shape + QStringLiteral("-made.csv"));
+        const kwtest::CliRun made = kwtest::runKoopmanCli(
+            {QStringLiteral("reference"), model, QStringLiteral("--shape"), shape,
+             QStringLiteral("--out"), ref, QStringLiteral("--json")});
+        QVERIFY2(made.exitCode == 0, qPrintable(made.err));
+        QVERIFY2(made.err.isEmpty(), qPrintable(made.err));
+        const nlohmann::json info = nlohmann::json::parse(made.out.toStdString());
+        QCOMPARE(info.at("samples").get<int>(), 700); // (10 s settle + 60 s) at 0.1 s
+        QVERIFY(info.at("warnings").empty());
+        const Table rows = readCsv(ref);
+        const nlohmann::json scaling = readJson(model).at("scaling").at("outputs");
+        for (std::size_t j = 1; j < rows.header.size(); ++j) {
+            const double c = scaling.at(j - 1).at("center"), h = scaling.at(j - 1).at("half");
+            for (const auto& row : rows.rows)
+                QVERIFY(std::abs(row[j] - c) <= 0.5 * h + 1e-9);
+        }
+        const kwtest::CliRun control = kwtest::runKoopmanCli(
+            {QStringLiteral("control"), model, QStringLiteral("--virtual"), rig,
+             QStringLiteral("--reference"), ref, QStringLiteral("--session"),
+             path(rig + QStringLiteral("-made-control")), QStringLiteral("--run"), shape,
+             QStringLiteral("--json")});
+        QVERIFY2(control.exitCode == 0, qPrintable(control.err));
+        const nlohmann::json out = nlohmann::json::parse(control.out.toStdString());
+        qInfo("%s %s generated: tracking NRMSE %.4f, late %d", qPrintable(rig), qPrintable(shape),
+              out.at("tracking_nrmse").get<double>(), out.at("late_solves").get<int>());
+        QVERIFY(out.at("tracking_nrmse").get<double>() <= 0.10);
+        QCOMPARE(out.at("late_solves").get<int>(), 0);
+    }
+
+    void aReferenceLeavingTheTrainingRangeIsWarnedAndClipped() {
+        const QString model = path(QStringLiteral("soft2d-linear.json"));
+        const nlohmann::json range = readJson(model).at("scaling").at("outputs").at(0);
+        const double hi = range.at("center").get<double>() + range.at("half").get<double>();
+        const QString ref = path(QStringLiteral("too-far.csv"));
+        const QStringList args{QStringLiteral("reference"), model, QStringLiteral("--shape"),
+                               QStringLiteral("sine"), QStringLiteral("--amplitude"),
+                               QStringLiteral("80"), QStringLiteral("--out"), ref};
+        const kwtest::CliRun clipped = kwtest::runKoopmanCli(args);
+        QVERIFY2(clipped.exitCode == 0, qPrintable(clipped.err));
+        QVERIFY2(clipped.err.contains("warning: output 'angle' leaves the range") &&
+                     clipped.err.contains("clipped to the range"),
+                 qPrintable(clipped.err));
+        double top = -INFINITY;
+        for (const auto& row : readCsv(ref).rows)
+            top = std::max(top, row[1]);
+        KW_EXPECT_NEAR(top, hi, 1e-6);
+        const kwtest::CliRun kept =
+            kwtest::runKoopmanCli(QStringList(args) << QStringLiteral("--allow-outside"));
+        QVERIFY2(kept.err.contains("kept as asked"), qPrintable(kept.err));
+        top = -INFINITY;
+        for (const auto& row : readCsv(ref).rows)
+            top = std::max(top, row[1]);
+        QVERIFY(top > hi + 1.0);
+        // A circle needs two outputs; the finger has one.
+        const kwtest::CliRun circle = kwtest::runKoopmanCli(
+            {QStringLiteral("reference"), model, QStringLiteral("--shape"),
+             QStringLiteral("circle"), QStringLiteral("--out"), ref});
+        QCOMPARE(circle.exitCode, 2);
+        QVERIFY2(circle.err.contains("two different outputs"), qPrintable(circle.err));
+    }
+
     void durationHoldsTheReferencesLastValue() {
         // --duration past the reference's end: the run is that long, and the reference it
         // recorded (and tracked) holds the last row's value (METHOD.md §10).

@@ -1,12 +1,14 @@
 #include "koopman/control/KoopmanMpc.h"
 
-#include "BoxQp.h"
+#include "DenseQp.h"
 
 #include "koopman/Error.h"
 #include "koopman/evaluation/SavedModel.h"
 #include "koopman/models/LiftedKoopmanModel.h"
 
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <utility>
 
 namespace koopman {
@@ -111,6 +113,16 @@ void check(const LiftedPredictor& p, const MpcSettings& s) {
                              ": min is above max");
     if (!(s.budgetSeconds > 0.0))
         throw InputError("MPC time budget must be > 0 s");
+    if (s.yMin.size() == 0 && s.yMax.size() == 0)
+        return;
+    if (s.yMin.size() != n || s.yMax.size() != n)
+        throw InputError("MPC output bounds: " + std::to_string(n) + " values each needed");
+    for (Index j = 0; j < n; ++j)
+        if (std::isnan(s.yMin(j)) || std::isnan(s.yMax(j)) || !(s.yMin(j) <= s.yMax(j)))
+            throw InputError("MPC output bounds of output " + std::to_string(j + 1) +
+                             ": min is above max");
+    if (!(s.boundWeight > 0.0) || !std::isfinite(s.boundWeight))
+        throw InputError("MPC output-bound weight must be finite and > 0");
 }
 
 } // namespace
@@ -146,7 +158,8 @@ KoopmanMpc::KoopmanMpc(LiftedPredictor predictor, MpcSettings settings)
 
     // The cost is Uᵀ H U + 2 gᵀ U; minqp minimizes ½ xᵀ A x + bᵀ x, the same minimizer with
     // A = H and b = g.
-    qp_ = std::make_unique<BoxQp>(h_, qpLowerBound(), qpUpperBound(), settings_.algorithm);
+    qp_ = std::make_unique<DenseQp>(qpHessian(), qpLowerBound(), qpUpperBound(),
+                                    settings_.algorithm, hasOutputBounds());
 }
 
 KoopmanMpc::~KoopmanMpc() = default;
@@ -248,10 +261,18 @@ MpcDecision KoopmanMpc::decide(const Vector& z, const Matrix& preview,
     if (predictor_.bilinear()) {
         // One SQP step: the model linearized along the shifted plan, the QP formed again.
         linearize(z, shifted);
-        qp_->setHessian(h_);
+        qp_->setHessian(qpHessian());
     }
-    const Vector g = linearTerm(z, preview, previousInput);
-    BoxQp::Result solved = qp_->solve(g, shifted);
+    const Index slacks = slackCount();
+    Vector b(np * m + slacks), start(np * m + slacks);
+    b.head(np * m) = linearTerm(z, preview, previousInput);
+    start.head(np * m) = shifted;
+    if (slacks > 0) {
+        setOutputBoundRows(predictor_.bilinear() ? offset_ : Vector(f_ * z));
+        b.tail(slacks).setConstant(settings_.boundWeight); // the exact (L1) part of ρ(ε + ½ε²)
+        start.tail(slacks).setZero();
+    }
+    DenseQp::Result solved = qp_->solve(b, start);
     const auto stopped = std::chrono::steady_clock::now();
 
     MpcDecision decision;
@@ -263,18 +284,63 @@ MpcDecision KoopmanMpc::decide(const Vector& z, const Matrix& preview,
         decision.late = true;
         decision.failure = "the solve took longer than its budget";
     }
-    decision.plan = decision.late ? shifted : solved.x;
+    decision.plan = decision.late ? shifted : Vector(solved.x.head(np * m));
+    if (!decision.late && slacks > 0)
+        decision.boundSlack = std::max(0.0, solved.x.tail(slacks).maxCoeff());
     decision.u = decision.plan.head(m);
     plan_ = decision.plan;
     return decision;
 }
 
+Index KoopmanMpc::slackCount() const {
+    return hasOutputBounds() ? predictor_.c.rows() : 0;
+}
+
 Vector KoopmanMpc::qpLowerBound() const {
-    return settings_.uMin.replicate(settings_.horizon, 1);
+    Vector lo(settings_.horizon * predictor_.b.cols() + slackCount());
+    lo << settings_.uMin.replicate(settings_.horizon, 1), Vector::Zero(slackCount());
+    return lo;
 }
 
 Vector KoopmanMpc::qpUpperBound() const {
-    return settings_.uMax.replicate(settings_.horizon, 1);
+    Vector hi(settings_.horizon * predictor_.b.cols() + slackCount());
+    hi << settings_.uMax.replicate(settings_.horizon, 1),
+        Vector::Constant(slackCount(), std::numeric_limits<double>::infinity());
+    return hi;
+}
+
+Matrix KoopmanMpc::qpHessian() const {
+    const Index slacks = slackCount();
+    if (slacks == 0)
+        return h_;
+    const Index u = h_.rows();
+    Matrix full = Matrix::Zero(u + slacks, u + slacks);
+    full.topLeftCorner(u, u) = h_;
+    full.bottomRightCorner(slacks, slacks).diagonal().setConstant(settings_.boundWeight);
+    return full;
+}
+
+void KoopmanMpc::setOutputBoundRows(const Vector& free) {
+    const Index n = predictor_.c.rows(), np = settings_.horizon, u = g_.cols();
+    const double inf = std::numeric_limits<double>::infinity();
+    // Two rows per predicted output, one per side: G_row U − ε_j ≤ yMax_j − free and
+    // G_row U + ε_j ≥ yMin_j − free. A side without a bound keeps its row, open (±inf), so
+    // the constraint matrix has the same shape every sample.
+    Matrix c = Matrix::Zero(2 * np * n, u + n);
+    Vector lo(2 * np * n), hi(2 * np * n);
+    for (Index i = 0; i < np; ++i)
+        for (Index j = 0; j < n; ++j) {
+            const Index row = i * n + j, upper = 2 * row, lower = 2 * row + 1;
+            c.row(upper).head(u) = g_.row(row);
+            c(upper, u + j) = -1.0;
+            lo(upper) = -inf;
+            hi(upper) = std::isfinite(settings_.yMax(j)) ? settings_.yMax(j) - free(row) : inf;
+            c.row(lower).head(u) = g_.row(row);
+            c(lower, u + j) = 1.0;
+            lo(lower) = std::isfinite(settings_.yMin(j)) ? settings_.yMin(j) - free(row) : -inf;
+            hi(lower) = inf;
+        }
+    qp_->setLinearConstraints(c, lo, hi);
 }
 
 } // namespace koopman

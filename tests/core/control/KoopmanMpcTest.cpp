@@ -13,6 +13,8 @@
 #include <Eigen/Dense>
 #include <QtTest>
 
+#include <limits>
+
 #include <random>
 
 using koopman::Index;
@@ -230,6 +232,69 @@ private slots:
         const koopman::MpcDecision atBound =
             bounded.decide(z, Matrix::Constant(1, 1, 1.0), Vector::Constant(1, 0.1));
         KW_EXPECT_NEAR(atBound.u(0), 0.3, 1e-9);
+    }
+
+    void outputBoundsByHand() {
+        // The scalar model of scalarModelFirstMoveByHand (u* = 0.51/1.26, ŷ = 0.18 + 0.5 u* ≈
+        // 0.382). An upper bound of 0.3 on ŷ allows u ≤ 0.24, a lower one of 0.5 asks u ≥ 0.64;
+        // J is convex, so the plan sits on the bound, the slack unused.
+        koopman::LiftedPredictor p;
+        p.a = Matrix::Constant(1, 1, 0.9);
+        p.b = Matrix::Constant(1, 1, 0.5);
+        p.c = Matrix::Constant(1, 1, 1.0);
+        p.embedding = {1, 1, 0};
+        p.lift = [](const Vector& zeta) { return zeta; };
+        const double inf = std::numeric_limits<double>::infinity();
+        const auto decide = [&](double yMin, double yMax, double uMin) {
+            koopman::MpcSettings s = koopman::defaultMpcSettings(1, 1);
+            s.horizon = 1;
+            s.budgetSeconds = 10.0;
+            s.uMin = Vector::Constant(1, uMin);
+            s.yMin = Vector::Constant(1, yMin);
+            s.yMax = Vector::Constant(1, yMax);
+            koopman::KoopmanMpc mpc(p, s);
+            const koopman::MpcDecision d = mpc.decide(
+                Vector::Constant(1, 0.2), Matrix::Constant(1, 1, 1.0), Vector::Constant(1, 0.1));
+            if (d.late)
+                qWarning("%s", d.failure.c_str());
+            return d;
+        };
+        const koopman::MpcDecision open = decide(-inf, inf, -1.0);
+        KW_EXPECT_NEAR(open.u(0), 0.51 / 1.26, 1e-6);
+        const koopman::MpcDecision upper = decide(-inf, 0.3, -1.0);
+        QVERIFY(!upper.late);
+        KW_EXPECT_NEAR(upper.u(0), 0.24, 1e-6);
+        QVERIFY(upper.boundSlack < 1e-6);
+        const koopman::MpcDecision lower = decide(0.5, inf, -1.0);
+        KW_EXPECT_NEAR(lower.u(0), 0.64, 1e-6);
+        // Out of reach: with u ≥ 0 the output can not come below 0.18, so a bound of 0.1 is
+        // widened by the slack (0.08 at u = 0) instead of leaving the QP without a solution.
+        const koopman::MpcDecision unreachable = decide(-inf, 0.1, 0.0);
+        QVERIFY(!unreachable.late);
+        KW_EXPECT_NEAR(unreachable.u(0), 0.0, 1e-6);
+        KW_EXPECT_NEAR(unreachable.boundSlack, 0.08, 1e-6);
+    }
+
+    void outputBoundsHoldOverTheHorizon() {
+        // The 2-output test model, a preview far outside [-0.3, 0.3]: without bounds the plan's
+        // predicted outputs leave the band, with them every one of F z + G U stays inside.
+        const koopman::LiftedPredictor p = testPredictor(11);
+        koopman::MpcSettings s = settings(6, 5.0);
+        const Vector z = p.lift((Vector(6) << 0.1, -0.1, 0.0, 0.0, 0.0, 0.0).finished());
+        const Matrix preview = 3.0 * randomPreview(6, 12);
+        koopman::KoopmanMpc open(p, s);
+        const Vector freePlan = open.decide(z, preview, Vector::Zero(2)).plan;
+        const Vector freeOutputs = open.f() * z + open.g() * freePlan;
+        QVERIFY(freeOutputs.cwiseAbs().maxCoeff() > 0.5);
+        s.yMin = Vector::Constant(2, -0.3);
+        s.yMax = Vector::Constant(2, 0.3);
+        koopman::KoopmanMpc bounded(p, s);
+        const koopman::MpcDecision d = bounded.decide(z, preview, Vector::Zero(2));
+        QVERIFY2(!d.late, d.failure.c_str());
+        const Vector outputs = bounded.f() * z + bounded.g() * d.plan;
+        QVERIFY2(outputs.cwiseAbs().maxCoeff() <= 0.3 + 1e-6,
+                 qPrintable(QString::number(outputs.cwiseAbs().maxCoeff(), 'g', 10)));
+        QVERIFY(d.boundSlack < 1e-6);
     }
 
     void warmStartShiftsThePreviousPlan() {

@@ -15,7 +15,7 @@
 namespace koopman {
 
 struct SavedModel;
-class BoxQp;
+class DenseQp;
 
 /// @brief The lifted model the controller plans with: z_{k+1} = A z_k + Σ_i u_{k,i} H_i z_k +
 /// B u_k, ŷ_k = C z_k, and the lifting z = ψ(ζ) of the delay embedding ζ (METHOD.md §3, §5,
@@ -52,6 +52,12 @@ struct MpcSettings {
     Vector uMax;      ///< highest input (m), scaled
     QpAlgorithm algorithm = QpAlgorithm::QuickQp;
     double budgetSeconds = 0.1; ///< a solve taking longer is late
+    /// Optional output bounds over the horizon (n each, scaled; ±infinity for a side without
+    /// one; both empty: none). Soft, so that a plan always exists: one slack ε_j ≥ 0 per
+    /// output widens them, at the cost ρ (ε_j + ½ ε_j²) on top of METHOD.md §10's.
+    Vector yMin;
+    Vector yMax;
+    double boundWeight = 1e3; ///< ρ: large enough that a feasible bound holds exactly
 };
 
 /// The weights of METHOD.md §10's defaults (Q = I, R = 0.01 I, S = I) times the given scalars.
@@ -65,6 +71,7 @@ struct MpcDecision {
                                ///< plan when the solve was late)
     double solveSeconds = 0.0; ///< wall time of the QP solve
     bool late = false;         ///< failed or over budget: the previous plan's next input applied
+    double boundSlack = 0.0;   ///< the largest ε_j: how far the plan had to widen a bound
     std::string failure;       ///< why, when late
 };
 
@@ -117,8 +124,14 @@ public:
     void restart();
 
 private:
-    [[nodiscard]] Vector qpLowerBound() const; ///< uMin over the horizon
+    [[nodiscard]] bool hasOutputBounds() const { return settings_.yMin.size() > 0; }
+    [[nodiscard]] Index slackCount() const; ///< n with output bounds, else 0
+    [[nodiscard]] Vector qpLowerBound() const; ///< uMin over the horizon, then ε ≥ 0
     [[nodiscard]] Vector qpUpperBound() const;
+    [[nodiscard]] Matrix qpHessian() const;    ///< H, then ρ I for the slacks
+    /// The output-bound rows of the QP for the predicted outputs at U = 0 (F z_k, or a KBM's
+    /// offset w): yMin − ε ≤ ŷ ≤ yMax + ε for every sample of the horizon.
+    void setOutputBoundRows(const Vector& free);
     void formHessian(); ///< h_ and gq_ from g_ and the weights
 
     LiftedPredictor predictor_;
@@ -128,7 +141,7 @@ private:
     Matrix d_;      ///< the first-difference matrix D
     Vector offset_; ///< KBM: w = Ȳ − G Ū of the last linearization
     Vector plan_;   ///< the previous plan (empty before the first decision)
-    std::unique_ptr<BoxQp> qp_;
+    std::unique_ptr<DenseQp> qp_;
 };
 
 } // namespace koopman

@@ -1,12 +1,13 @@
-#include "BoxQp.h"
+#include "DenseQp.h"
 
 #include <optimization.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace koopman {
 
-struct BoxQp::State {
+struct DenseQp::State {
     alglib::minqpstate qp;
     alglib::real_1d_array linear;
     alglib::real_1d_array start;
@@ -23,8 +24,11 @@ void copy(const Vector& from, alglib::real_1d_array& to) {
 
 } // namespace
 
-BoxQp::BoxQp(const Matrix& h, const Vector& lo, const Vector& hi, QpAlgorithm algorithm)
+DenseQp::DenseQp(const Matrix& h, const Vector& lo, const Vector& hi, QpAlgorithm algorithm,
+                 bool linearConstraints)
     : state_(std::make_unique<State>()), n_(h.rows()) {
+    if (linearConstraints && algorithm == QpAlgorithm::QuickQp)
+        algorithm = QpAlgorithm::DenseIpm;
     alglib::minqpcreate(n_, state_->qp);
     setHessian(h);
     alglib::real_1d_array lower, upper;
@@ -53,9 +57,9 @@ BoxQp::BoxQp(const Matrix& h, const Vector& lo, const Vector& hi, QpAlgorithm al
     state_->start.setlength(n_);
 }
 
-BoxQp::~BoxQp() = default;
+DenseQp::~DenseQp() = default;
 
-void BoxQp::setHessian(const Matrix& h) {
+void DenseQp::setHessian(const Matrix& h) {
     alglib::real_2d_array quadratic;
     quadratic.setlength(n_, n_);
     for (Index i = 0; i < n_; ++i)
@@ -64,7 +68,24 @@ void BoxQp::setHessian(const Matrix& h) {
     alglib::minqpsetquadraticterm(state_->qp, quadratic, true);
 }
 
-BoxQp::Result BoxQp::solve(const Vector& g, const Vector& start) {
+void DenseQp::setLinearConstraints(const Matrix& c, const Vector& cl, const Vector& cu) {
+    alglib::real_2d_array rows;
+    rows.setlength(c.rows(), c.cols());
+    for (Index i = 0; i < c.rows(); ++i)
+        for (Index j = 0; j < c.cols(); ++j)
+            rows[i][j] = c(i, j);
+    alglib::real_1d_array lower, upper;
+    // ALGLIB takes an infinite bound as its own ±infinity (fp_neginf / fp_posinf).
+    lower.setlength(cl.size());
+    upper.setlength(cu.size());
+    for (Index i = 0; i < cl.size(); ++i) {
+        lower[i] = std::isfinite(cl(i)) ? cl(i) : alglib::fp_neginf;
+        upper[i] = std::isfinite(cu(i)) ? cu(i) : alglib::fp_posinf;
+    }
+    alglib::minqpsetlc2dense(state_->qp, rows, lower, upper, c.rows());
+}
+
+DenseQp::Result DenseQp::solve(const Vector& g, const Vector& start) {
     Result result;
     try {
         copy(g, state_->linear);

@@ -43,6 +43,13 @@ LiftedPredictor liftedPredictorOf(const SavedModel& saved) {
     return p;
 }
 
+Vector LiftedPredictor::step(const Vector& z, const Vector& u) const {
+    Vector next = a * z + b * u;
+    for (std::size_t i = 0; i < h.size(); ++i)
+        next += u(static_cast<Index>(i)) * (h[i] * z);
+    return next;
+}
+
 const char* toString(QpAlgorithm algorithm) {
     switch (algorithm) {
     case QpAlgorithm::QuickQp:

@@ -3,6 +3,7 @@
 /// @brief Koopman MPC closing the loop around a virtual rig in lock-step (as fast as it
 /// computes, not in real time), the run recorded into a session the way the recorder writes
 /// one (koopman::RecordingStore), and scored as METHOD.md §10 says.
+#include "koopman/control/ControlLoop.h"
 #include "koopman/control/KoopmanMpc.h"
 #include "koopman/control/Reference.h"
 #include "koopman/evaluation/SavedModel.h"
@@ -33,6 +34,12 @@ struct ControlWeights {
 /// whose name differs between the model and the rig, or when their sample periods differ.
 [[nodiscard]] MpcSettings mpcSettingsFor(const SavedModel& saved, const Rig& rig,
                                          const ControlWeights& weights);
+/// The same for a rig known by its channel table (a rig on a serial port: its handshake), named
+/// `rigName` in messages, sampling every `rigTs` s.
+[[nodiscard]] MpcSettings mpcSettingsFor(const SavedModel& saved, const std::string& rigName,
+                                         double rigTs, const std::vector<RigChannel>& inputs,
+                                         const std::vector<RigChannel>& outputs,
+                                         const ControlWeights& weights);
 
 /// @brief One closed-loop run to make.
 struct ControlRunPlan {
@@ -44,19 +51,6 @@ struct ControlRunPlan {
     /// What the run's `recording.control` entry says besides the weights and the results
     /// (the model's and the reference's files).
     nlohmann::json details = nlohmann::json::object();
-};
-
-/// @brief What a run did (CONTRACT.md's control JSON).
-struct ControlOutcome {
-    std::optional<double> trackingNrmse; ///< null when a reference range is 0
-    std::vector<std::optional<double>> perOutput;
-    Index samples = 0; ///< recorded
-    Index scored = 0;  ///< samples with t ≥ settle
-    Index solves = 0;
-    double medianMs = 0.0, p99Ms = 0.0, maxMs = 0.0; ///< per-sample solve times
-    Index lateSolves = 0;
-    std::string status = "ok";
-    std::filesystem::path runFile;
 };
 
 /// The aux channels of a control session: the rig's pressures, then `ref_<output>` per
@@ -72,10 +66,5 @@ struct ControlOutcome {
 /// messages) or a bad plan.
 [[nodiscard]] ControlOutcome runClosedLoop(Rig& rig, const SavedModel& saved, KoopmanMpc& mpc,
                                            const Reference& reference, const ControlRunPlan& plan);
-
-/// Tracking NRMSE of METHOD.md §10 over rows `first` … of y and r (K x n): §7's NRMSE with
-/// the reference in place of the measurement (its range the denominator), per output.
-[[nodiscard]] std::vector<std::optional<double>>
-trackingNrmsePerOutput(const Matrix& y, const Matrix& r, Index first);
 
 } // namespace koopman

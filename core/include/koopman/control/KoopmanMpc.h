@@ -29,6 +29,8 @@ struct LiftedPredictor {
     std::function<Vector(const Vector&)> lift; ///< ζ (q) -> z (N)
 
     [[nodiscard]] bool bilinear() const { return !h.empty(); }
+    /// One step of the model: A z + Σ_i u_i H_i z + B u.
+    [[nodiscard]] Vector step(const Vector& z, const Vector& u) const;
 };
 
 /// The predictor of a saved Koopman linear or bilinear model, its lifting the model's own ψ.

@@ -236,26 +236,21 @@ void Recorder::beginRun() {
     outcome_.plannedSamples =
         static_cast<std::size_t>(std::max(1.0, std::round(plan_.duration / ts)));
     try {
-        std::vector<double> lo, hi;
-        for (const proto::ChannelLine& ch : rig_.inputs) {
-            lo.push_back(plan_.lo.value_or(ch.min));
-            hi.push_back(plan_.hi.value_or(ch.max));
-        }
-        excitation_.emplace(lo, hi, plan_.transition, plan_.seed);
+        inputs_ = plan_.inputs ? plan_.inputs
+                               : std::make_shared<ExcitationPolicy>(plan_.lo, plan_.hi,
+                                                                    plan_.transition, plan_.seed);
+        // Before anything is written: a policy that refuses this rig leaves no session or run.
+        inputs_->begin(rig_, outcome_.plannedSamples);
         const QString started =
             QDateTime::currentDateTimeUtc().toString(QStringLiteral("yyyy-MM-ddTHH:mm:ssZ"));
-        // As the virtual rigs' sessions write it: one number when every channel shares it.
-        const auto levels = [](const std::vector<double>& v) {
-            const bool same = std::all_of(v.begin(), v.end(), [&](double x) { return x == v[0]; });
-            return same && !v.empty() ? nlohmann::json(v[0]) : nlohmann::json(v);
-        };
-        const nlohmann::json excitation = {{"lo", levels(lo)},
-                                           {"hi", levels(hi)},
-                                           {"transition", plan_.transition},
-                                           {"seed", plan_.seed}};
+        koopman::RecordingSource source = recordingSourceOf(rig_);
+        for (const koopman::Channel& c : inputs_->extraAux())
+            source.aux.push_back(c);
         store_ = std::make_unique<koopman::RecordingStore>(plan_.session, plan_.run, plan_.role,
-                                                           recordingSourceOf(rig_),
-                                                           started.toStdString(), excitation);
+                                                           source, started.toStdString(),
+                                                           inputs_->excitationEntry());
+        if (const nlohmann::json note = inputs_->annotation(false); !note.empty())
+            store_->annotate(note);
     } catch (const std::exception& e) {
         endRun(false, e.what());
         return;
@@ -264,18 +259,14 @@ void Recorder::beginRun() {
     outcome_.runFile = store_->csvPath();
     state_ = State::Recording;
     malformedAtStart_ = parser_.counts().malformed;
-    sendUpdate(0);
+    sendUpdate(0, inputs_->first());
     transport_->send(bytesOf(proto::startLine()));
     lastSampleAt_ = transport_->now();
     stallTimer_.start(std::max(10, static_cast<int>(std::lround(ts * 1000.0))));
 }
 
-void Recorder::sendUpdate(std::uint32_t k) {
-    // METHOD.md §9 at the rig time of sample k: t = k·ts (a product, never a running sum).
-    const double t = static_cast<double>(k) * rig_.identity.samplePeriod;
-    const koopman::Vector u = excitation_->at(t);
-    transport_->send(
-        bytesOf(proto::updateLine(k, std::vector<double>(u.data(), u.data() + u.size()))));
+void Recorder::sendUpdate(std::uint32_t k, const std::vector<double>& duties) {
+    transport_->send(bytesOf(proto::updateLine(k, duties)));
 }
 
 bool Recorder::plausible(const proto::Message& m) {
@@ -343,7 +334,10 @@ void Recorder::recordSample(const proto::Message& m) {
     lastTms_ = m.tMs;
     lastT_ = m.tMs / 1000.0;
     try {
-        store_->appendRow(m.tMs / 1000.0, values.duties, values.outputs, values.pressures);
+        std::vector<double> aux = values.pressures;
+        for (double v : inputs_->extraAuxAt(m.k))
+            aux.push_back(v);
+        store_->appendRow(m.tMs / 1000.0, values.duties, values.outputs, aux);
         if (sequencer_.gaps().size() != gapsBefore)
             store_->update(sequencer_.gaps(), counts()); // a crash keeps the gap on record
     } catch (const std::exception& e) {
@@ -354,10 +348,20 @@ void Recorder::recordSample(const proto::Message& m) {
     }
     emit sampleRecorded(sequencer_.rows() - 1, m.tMs / 1000.0, qvector(values.duties),
                         qvector(values.pressures), qvector(values.outputs));
-    if (m.k + 1 < outcome_.plannedSamples)
-        sendUpdate(m.k + 1);
-    else
-        requestStop();
+    std::vector<double> duties;
+    try {
+        inputs_->recorded(m.k, values);
+        if (m.k + 1 >= outcome_.plannedSamples) {
+            requestStop();
+            return;
+        }
+        duties = inputs_->next(m.k, values);
+    } catch (const std::exception& e) {
+        endRun(false, "sample k=" + std::to_string(m.k) + ": no input for the next sample: " +
+                          e.what());
+        return;
+    }
+    sendUpdate(static_cast<std::uint32_t>(m.k + 1), duties);
 }
 
 void Recorder::requestStop() {
@@ -439,6 +443,9 @@ void Recorder::closeRun(bool complete, const std::string& reason) {
         return;
     const bool writeFailed = store_->failed();
     try {
+        if (inputs_)
+            if (const nlohmann::json note = inputs_->annotation(true); !note.empty())
+                store_->annotate(note); // a control run's results, also when cut short
         store_->finish(outcome_.complete, outcome_.gaps, outcome_.counts,
                        outcome_.complete ? std::string() : outcome_.reason);
     } catch (const std::exception& e) {
@@ -496,7 +503,7 @@ void Recorder::endRun(bool complete, const std::string& reason) {
 
 void Recorder::settle() {
     // Forget the run; the rig's identity stays (it is the same rig on the same open link).
-    excitation_.reset();
+    inputs_.reset();
     sequencer_ = proto::SampleSequencer();
     badSamples_ = 0;
     lastK_ = 0;

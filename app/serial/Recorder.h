@@ -1,15 +1,15 @@
 #pragma once
 /// @file Recorder.h
-/// @brief Drives a rig over the serial protocol with METHOD.md §9's excitation and records the
-/// run into a session (shared/PROTOCOL.md "Behaviour", CONTRACT.md `recording`).
+/// @brief Drives a rig over the serial protocol with METHOD.md §9's excitation (or another
+/// InputPolicy: a controller) and records the run into a session (shared/PROTOCOL.md "Behaviour", CONTRACT.md `recording`).
 #include "serial/ByteTransport.h"
+#include "serial/InputPolicy.h"
 
 #include "koopman/data/RecordingStore.h"
 #include "koopman/data/Run.h"
 #include "koopman/protocol/FrameParser.h"
 #include "koopman/protocol/RigDescription.h"
 #include "koopman/protocol/SampleSequencer.h"
-#include "koopman/rigs/Excitation.h"
 
 #include <QMetaType>
 #include <QObject>
@@ -37,6 +37,9 @@ struct RecordingPlan {
     std::optional<double> lo; ///< excitation range; unset: each `in` channel's MIN…MAX
     std::optional<double> hi;
     std::uint64_t seed = 0;
+    /// Where the duties come from; unset: METHOD.md §9's excitation of lo, hi, transition and
+    /// seed (ExcitationPolicy). A policy is begun afresh for each run it is given to.
+    std::shared_ptr<InputPolicy> inputs;
     koopman::RunRole role = koopman::RunRole::Train;
     int helloAttempts = 5;     ///< HELLO every second until READY (an Arduino resets on open)
     double silenceLimit = 5.0; ///< s without any S line before the run is given up
@@ -72,7 +75,8 @@ recordingSourceOf(const koopman::protocol::RigDescription& rig);
 ///
 /// Open the transport → `SAFE`, `HELLO 1` (repeated each second until `READY`) → the session and
 /// the run entry (complete: false) → `U 0` → `START` → for each `S k`: record it (or count it as
-/// duplicate / dropped), send `U k+1` computed at t = (k+1)·ts → after the planned samples
+/// duplicate / dropped), send `U k+1` from the plan's InputPolicy (the excitation at
+/// t = (k+1)·ts, or a controller's decision) → after the planned samples
 /// `STOP`. Every way out sends `SAFE` while the link is open, closes it, and finishes the run
 /// entry with its counts. The run name is checked before the link is opened; the handshake
 /// (names, ranges, protocol version, ts) and the sample stream (rig time strictly increasing,
@@ -165,7 +169,7 @@ private:
     /// Checks a new sample against the last recorded one (time strictly increasing, index
     /// moving with the rig's clock); ends the run with the reason and returns false if not.
     bool plausible(const koopman::protocol::Message& message);
-    void sendUpdate(std::uint32_t k);
+    void sendUpdate(std::uint32_t k, const std::vector<double>& duties);
     void requestStop();
     /// Ends the run (with keepLink: only the run, the link stays; otherwise end()).
     void endRun(bool complete, const std::string& reason);
@@ -193,7 +197,7 @@ private:
     koopman::protocol::FrameParser parser_;
     koopman::protocol::HandshakeCollector handshake_;
     koopman::protocol::RigDescription rig_;
-    std::optional<koopman::Excitation> excitation_;
+    std::shared_ptr<InputPolicy> inputs_; ///< the run's, from begin() to the run's end
     std::unique_ptr<koopman::RecordingStore> store_;
     koopman::protocol::SampleSequencer sequencer_;
     std::size_t malformedAtStart_ = 0;

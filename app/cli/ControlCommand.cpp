@@ -1,6 +1,7 @@
 // koopman-cli control: closed-loop Koopman MPC (METHOD.md §10, docs/control.md) on a built-in
-// virtual rig in lock-step, the run recorded into a session. The loop itself is core's
-// (koopman::runClosedLoop); this file only reads the options and prints the outcome.
+// virtual rig in lock-step, or on a rig on a serial port in real time, the run recorded into a
+// session. The loops are core's (koopman::runClosedLoop; koopman::ControlLoop inside the
+// recorder's MpcInputPolicy); this file only reads the options and prints the outcome.
 #include "cli/CliSupport.h"
 #include "cli/Commands.h"
 
@@ -9,7 +10,14 @@
 #include "koopman/data/RecordingStore.h"
 #include "koopman/data/SafeInput.h"
 
+#include "serial/MpcInputPolicy.h"
+#include "serial/Recorder.h"
+#include "serial/RecorderThread.h"
+#include "serial/SerialPortTransport.h"
+#include "serial/TerminationSignals.h"
+
 #include <QCommandLineParser>
+#include <QEventLoop>
 
 #include <climits>
 #include <cmath>
@@ -25,7 +33,9 @@ void addControlOptions(QCommandLineParser& p) {
         QStringLiteral(
             "Closed-loop Koopman MPC (METHOD.md section 10, docs/control.md) with a saved Koopman\n"
             "linear model (a bilinear one by one SQP step a sample) on a virtual rig, simulated\n"
-            "in lock-step (as fast as it computes). Each sample relifts from the measured\n"
+            "in lock-step (as fast as it computes), or on a rig on a serial port (PROTOCOL.md) in\n"
+            "real time: U k+1 is planned when S k arrives, from z_k stepped once through the\n"
+            "model, and a solve over half of Ts is late. Each sample relifts from the measured\n"
             "outputs, plans N_p inputs within the rig's input range by a box-constrained QP\n"
             "(ALGLIB minqp) and applies the first. The run is\n"
             "recorded into a session (inputs applied, outputs measured, aux = pressures and the\n"
@@ -36,7 +46,11 @@ void addControlOptions(QCommandLineParser& p) {
             {QString::fromLatin1(name), QString::fromLatin1(help), QString::fromLatin1(value)});
     };
     add("virtual", "The virtual rig to control: soft2d or soft3d.", "RIG");
-    add("port", "A rig on a serial port (not yet: refused).", "PATH");
+    add("port",
+        "A rig on a serial port (a name or a path, e.g. /dev/ttyACM0 or a virtual rig's pty), "
+        "controlled in real time. Exit 1: the run was cut short (kept, incomplete).",
+        "PATH");
+    add("baud", "Baud rate with --port (default 115200).", "B");
     add("reference", "REF.csv: header t,<output names>, one row per sample at the model's Ts.",
         "REF.csv");
     add("session", "Session folder the run is recorded into.", "DIR");
@@ -72,16 +86,78 @@ nlohmann::json outcomeJson(const koopman::ControlOutcome& o) {
             {"status", o.status}};
 }
 
+void printOutcome(const koopman::ControlOutcome& outcome, double settle, bool json) {
+    if (json) {
+        printJson(outcomeJson(outcome));
+        return;
+    }
+    std::printf("tracking NRMSE %s over %lld samples from t >= %g s; solve ms median %.3f "
+                "p99 %.3f max %.3f; %lld late of %lld -> %s\n",
+                outcome.trackingNrmse ? std::to_string(*outcome.trackingNrmse).c_str() : "null",
+                static_cast<long long>(outcome.scored), settle, outcome.medianMs, outcome.p99Ms,
+                outcome.maxMs, static_cast<long long>(outcome.lateSolves),
+                static_cast<long long>(outcome.solves), outcome.runFile.generic_string().c_str());
+}
+
+/// A rig on a serial port: the recorder (handshake, SAFE on every way out, watchdog, counts,
+/// the store) with the MPC as its input source, on its own thread; Ctrl-C / SIGTERM end the run
+/// with SAFE, the run kept as far as it went.
+int runOnPort(const QString& port, int baud, kw::serial::MpcRunSpec spec,
+              const koopman::ControlRunPlan& control, double duration, bool json) {
+    kw::serial::RecordingPlan plan;
+    plan.session = control.session;
+    plan.run = control.run;
+    plan.duration = duration;
+    plan.role = koopman::RunRole::Test;
+    auto policy = std::make_shared<kw::serial::MpcInputPolicy>(std::move(spec));
+    plan.inputs = policy;
+    kw::serial::RecorderThread recording(QStringLiteral("control"));
+    kw::serial::Recorder* recorder =
+        recording.launch(plan, std::make_unique<kw::serial::SerialPortTransport>(port, baud));
+    QEventLoop loop;
+    QObject::connect(recorder, &kw::serial::Recorder::finished, &loop, &QEventLoop::quit,
+                     Qt::QueuedConnection);
+    QObject::connect(recorder, &kw::serial::Recorder::identified, &loop, [](const QString& rig) {
+        printError(QStringLiteral("koopman-cli control: rig ready: ") + rig);
+    });
+    QObject::connect(
+        recorder, &kw::serial::Recorder::rigReported, &loop, [](int code, const QString& text) {
+            printError(QStringLiteral("koopman-cli control: rig says E %1 %2").arg(code).arg(text));
+        });
+    kw::serial::TerminationSignals termination;
+    QObject::connect(&termination, &kw::serial::TerminationSignals::requested, recorder,
+                     [recorder](int number) {
+                         recorder->abort(kw::serial::TerminationSignals::describe(number));
+                     });
+    QMetaObject::invokeMethod(recorder, &kw::serial::Recorder::start, Qt::QueuedConnection);
+    loop.exec();
+    const kw::serial::RecordingOutcome recorded = recorder->outcome();
+    recording.release(); // the thread joined: the policy is this thread's to read now
+
+    if (!recorded.runCreated)
+        throw CliError(recorded.reason);
+    koopman::ControlOutcome outcome = policy->outcome();
+    outcome.runFile = recorded.runFile;
+    outcome.status = recorded.complete ? "ok" : "incomplete: " + recorded.reason;
+    printOutcome(outcome, policy->spec().settle, json);
+    if (!recorded.complete) {
+        printError(QStringLiteral("koopman-cli control: %1 (the run is kept, marked incomplete)")
+                       .arg(QString::fromStdString(recorded.reason)));
+        return 1;
+    }
+    return 0;
+}
+
 } // namespace
 
 int runControlCommand(const QStringList& arguments) {
     QCommandLineParser parser;
     addControlOptions(parser);
     parseOrThrow(parser, arguments, 1, 1);
-    if (parser.isSet(QStringLiteral("port")))
-        throw CliError("--port: control of a rig on a serial port is not yet implemented; use "
-                       "--virtual soft2d|soft3d");
-    for (const char* name : {"virtual", "reference", "session", "run"})
+    const bool onPort = parser.isSet(QStringLiteral("port"));
+    if (onPort == parser.isSet(QStringLiteral("virtual")))
+        throw CliError("give one of --virtual soft2d|soft3d and --port PATH");
+    for (const char* name : {"reference", "session", "run"})
         if (!parser.isSet(QString::fromLatin1(name)))
             throw CliError(std::string("missing --") + name);
     const std::string rigName = parser.value(QStringLiteral("virtual")).toStdString();
@@ -116,6 +192,39 @@ int runControlCommand(const QStringList& arguments) {
     const QString modelPath = parser.positionalArguments().at(1);
     const koopman::SavedModel saved = loadModelArgument(modelPath, *registry);
     const std::string modelFile = koopman::printable(modelPath.toStdString());
+    const std::string referenceFile = parser.value(QStringLiteral("reference")).toStdString();
+    if (onPort) {
+        // The rig's channels and Ts are known only after its handshake: the model's Ts reads
+        // the reference, and the recorder refuses a rig that differs before it sends START.
+        if (!(saved.samplePeriod > 0.0))
+            throw CliError(modelFile + ": the model has no sample_period; --port needs it");
+        try {
+            (void)koopman::liftedPredictorOf(saved);
+        } catch (const std::exception& e) {
+            throw CliError(modelFile + ": " + e.what());
+        }
+        kw::serial::MpcRunSpec spec;
+        try {
+            spec.reference =
+                koopman::readReferenceCsv(referenceFile, saved.outputs, saved.samplePeriod);
+        } catch (const koopman::InputError& e) {
+            throw CliError(e.what());
+        }
+        double duration = static_cast<double>(spec.reference.samples()) * saved.samplePeriod;
+        if (parser.isSet(QStringLiteral("duration")))
+            duration = doubleOption(parser, QStringLiteral("duration"), 0.0, 1e-9, 1e7);
+        const QString port = parser.value(QStringLiteral("port"));
+        spec.model = saved;
+        spec.weights = weights;
+        spec.settle = plan.settle;
+        spec.details = {{"model", modelPath.toStdString()},
+                        {"reference", referenceFile},
+                        {"rig", "serial port " + port.toStdString() + ", real time"},
+                        {"budget", kw::serial::kRealTimeBudgetFraction * saved.samplePeriod}};
+        const int baud = intOption(parser, QStringLiteral("baud"), 115200, 50, 4'000'000);
+        return runOnPort(port, baud, std::move(spec), plan, duration,
+                         parser.isSet(QStringLiteral("json")));
+    }
     std::unique_ptr<koopman::Rig> rig;
     koopman::Reference reference;
     std::unique_ptr<koopman::KoopmanMpc> mpc;
@@ -130,7 +239,6 @@ int runControlCommand(const QStringList& arguments) {
     } catch (const std::exception& e) {
         throw CliError(modelFile + ": " + e.what());
     }
-    const std::string referenceFile = parser.value(QStringLiteral("reference")).toStdString();
     try {
         reference = koopman::readReferenceCsv(referenceFile, saved.outputs, rig->samplePeriod());
     } catch (const koopman::InputError& e) {
@@ -151,17 +259,7 @@ int runControlCommand(const QStringList& arguments) {
     } catch (const koopman::InputError& e) {
         throw CliError(e.what());
     }
-    if (parser.isSet(QStringLiteral("json"))) {
-        printJson(outcomeJson(outcome));
-    } else {
-        std::printf("tracking NRMSE %s over %lld samples from t >= %g s; solve ms median %.3f "
-                    "p99 %.3f max %.3f; %lld late of %lld -> %s\n",
-                    outcome.trackingNrmse ? std::to_string(*outcome.trackingNrmse).c_str() : "null",
-                    static_cast<long long>(outcome.scored), plan.settle, outcome.medianMs,
-                    outcome.p99Ms, outcome.maxMs, static_cast<long long>(outcome.lateSolves),
-                    static_cast<long long>(outcome.solves),
-                    outcome.runFile.generic_string().c_str());
-    }
+    printOutcome(outcome, plan.settle, parser.isSet(QStringLiteral("json")));
     return 0;
 }
 

@@ -110,7 +110,7 @@ target_compile_definitions(test_control_cli PRIVATE KW_SOURCE_DIR="${CMAKE_SOURC
 if(TARGET koopman-cli)
     add_dependencies(test_control_cli koopman-cli)
 endif()
-foreach(plugin kw_basis_monomial kw_model_linear kw_model_bilinear)
+foreach(plugin kw_basis_monomial kw_model_linear kw_model_bilinear kw_model_nonlinear)
     if(TARGET ${plugin})
         add_dependencies(test_control_cli ${plugin})
     endif()

@@ -227,7 +227,8 @@ private slots:
     void refusesWhatItCanNotDo_data() {
         QTest::addColumn<QStringList>("change");
         QTest::addColumn<QString>("mentions");
-        QTest::newRow("port") << QStringList{"--port", "/dev/null"} << "not yet";
+        // (The rig on a port itself: tests/app/serial/ControlPortCliTest.cpp.)
+        QTest::newRow("port and virtual") << QStringList{"--port", "/dev/null"} << "one of";
         QTest::newRow("nonlinear model")
             << QStringList{"model=soft2d-nonlinear.json"} << "nonlinear in u";
         QTest::newRow("wrong rig") << QStringList{"--virtual", "soft3d"} << "channel";

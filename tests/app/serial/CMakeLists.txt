@@ -16,3 +16,12 @@ if(TARGET koopman_gui)
     kw_add_test(test_serial_panel SOURCES SerialPanelTest.cpp LIBS koopman_gui koopman_serial
                 LABELS gui serial TIMEOUT 120)
 endif()
+# koopman-cli control --port against koopman-cli rig --pty at real time (about 6 s of rig time).
+kw_add_test(test_control_port_cli SOURCES ControlPortCliTest.cpp LIBS koopman_serial
+            LABELS app serial cli control TIMEOUT 120)
+target_compile_definitions(test_control_port_cli PRIVATE KW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+foreach(dependency koopman-cli kw_basis_monomial kw_model_linear)
+    if(TARGET ${dependency})
+        add_dependencies(test_control_port_cli ${dependency})
+    endif()
+endforeach()

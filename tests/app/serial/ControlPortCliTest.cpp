@@ -4,7 +4,8 @@
 // in wall time, every U k+1 reached the rig before its sample k+1 (the duties the rig reports
 // are the ones sent), the session opens with the run, its ref_ aux column and its control
 // entry, the tracking NRMSE printed is the one of the run file, and the rig's last command is
-// SAFE. A model whose channels are not the rig's is refused before START, naming the channel.
+// SAFE. Ctrl-C ends a run with SAFE, the run kept as far as it went (exit 1). A model whose
+// channels are not the rig's is refused before START, naming the channel.
 #include "CliRunner.h"
 #include "TestSupport.h"
 
@@ -21,9 +22,12 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <csignal>
 #include <fstream>
 #include <map>
 #include <sstream>
+
+#include <sys/types.h>
 
 namespace {
 const QString kCli = QStringLiteral(KW_BIN_DIR "/koopman-cli");
@@ -220,6 +224,47 @@ private slots:
             moved = moved || std::abs(run.u(k, 0) - run.u(0, 0)) > 1.0;
         }
         QVERIFY(moved); // the controller drove the rig, not a rest duty held throughout
+        QVERIFY(!rx.empty());
+        QCOMPARE(rx.back().kind, koopman::protocol::MessageKind::Safe);
+    }
+
+    void ctrlCLeavesTheRigSafeAndTheRunKept() {
+        RealTimeRig rig;
+        const QString log = path(QStringLiteral("interrupted-rig.log"));
+        QVERIFY(rig.start(log));
+        const QString session = path(QStringLiteral("interrupted"));
+        QProcess control;
+        control.start(kCli, {QStringLiteral("control"), model_, QStringLiteral("--port"),
+                             rig.port, QStringLiteral("--reference"), reference_,
+                             QStringLiteral("--session"), session, QStringLiteral("--run"),
+                             QStringLiteral("cut"), QStringLiteral("--settle"),
+                             QStringLiteral("0"), QStringLiteral("--json"),
+                             QStringLiteral("--plugin-dir"), QStringLiteral(KW_PLUGIN_DIR)});
+        QVERIFY(control.waitForStarted(5000));
+        QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(session + QStringLiteral("/runs/cut.csv")), 5000);
+        QTest::qWait(1500); // about 15 samples in
+        ::kill(static_cast<pid_t>(control.processId()), SIGINT);
+        QVERIFY(control.waitForFinished(10000));
+        QCOMPARE(control.exitStatus(), QProcess::NormalExit);
+        QCOMPARE(control.exitCode(), 1);
+        QVERIFY(control.readAllStandardError().contains("interrupted (SIGINT)"));
+        const nlohmann::json out = nlohmann::json::parse(control.readAllStandardOutput());
+        QVERIFY(out.at("status").get<std::string>().rfind("incomplete", 0) == 0);
+
+        const koopman::Session s = koopman::loadSession(session.toStdString());
+        QCOMPARE(s.runs.size(), std::size_t(1));
+        const nlohmann::json entry =
+            readJson(session + QStringLiteral("/session.json")).at("runs").at(0).at("recording");
+        QCOMPARE(entry.at("complete").get<bool>(), false);
+        QCOMPARE(entry.at("kind").get<std::string>(), std::string("control"));
+        const koopman::Index rows = s.runs[0].samples();
+        QVERIFY(rows > 5 && rows < 40);
+        QCOMPARE(out.at("samples").get<koopman::Index>(), rows);
+        QCOMPARE(entry.at("received").get<koopman::Index>(), rows);
+        QVERIFY(entry.at("control").contains("tracking_nrmse"));
+        rig.process.terminate();
+        rig.process.waitForFinished(5000);
+        const std::vector<koopman::protocol::Message> rx = received(log);
         QVERIFY(!rx.empty());
         QCOMPARE(rx.back().kind, koopman::protocol::MessageKind::Safe);
     }

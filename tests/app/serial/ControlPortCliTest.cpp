@@ -4,7 +4,8 @@
 // in wall time, every U k+1 reached the rig before its sample k+1 (the duties the rig reports
 // are the ones sent), the session opens with the run, its ref_ aux column and its control
 // entry, the tracking NRMSE printed is the one of the run file, and the rig's last command is
-// SAFE. Ctrl-C ends a run with SAFE, the run kept as far as it went (exit 1). A model whose
+// SAFE. A sample the rig withholds is a gap, and the input is held until ζ_k is whole again
+// (no solve from a state with a hole in it). Ctrl-C ends a run with SAFE, the run kept as far as it went (exit 1). A model whose
 // channels are not the rig's is refused before START, naming the channel.
 #include "CliRunner.h"
 #include "TestSupport.h"
@@ -226,6 +227,61 @@ private slots:
         QVERIFY(moved); // the controller drove the rig, not a rest duty held throughout
         QVERIFY(!rx.empty());
         QCOMPARE(rx.back().kind, koopman::protocol::MessageKind::Safe);
+    }
+
+    void holdsTheInputOverADroppedSample() {
+        // `--drop-every 7` withholds S 6, 13, 20, 27, 34: no U k+1 follows a withheld S k, and
+        // at the next S k+1 ζ_{k+1} lacks y_k (d = 1), so U k+2 is the duty the rig applied
+        // during k+1 — U k, which the rig kept applying — bit for bit.
+        RealTimeRig rig;
+        const QString log = path(QStringLiteral("drop-rig.log"));
+        rig.process.start(kCli, {QStringLiteral("rig"), QStringLiteral("--virtual"),
+                                 QStringLiteral("soft2d"), QStringLiteral("--pty"),
+                                 QStringLiteral("--drop-every"), QStringLiteral("7"),
+                                 QStringLiteral("--log"), log});
+        QVERIFY(rig.process.waitForStarted(5000));
+        for (int i = 0; i < 100 && !rig.process.canReadLine(); ++i)
+            rig.process.waitForReadyRead(50);
+        rig.port = QString::fromLocal8Bit(rig.process.readLine()).trimmed();
+        QVERIFY(rig.port.startsWith(QStringLiteral("/dev/")));
+        const QString session = path(QStringLiteral("dropped"));
+        const kwtest::CliRun r = kwtest::runKoopmanCli(
+            {QStringLiteral("control"), model_, QStringLiteral("--port"), rig.port,
+             QStringLiteral("--reference"), reference_, QStringLiteral("--session"), session,
+             QStringLiteral("--run"), QStringLiteral("gaps"), QStringLiteral("--duration"),
+             QStringLiteral("3.5"), QStringLiteral("--settle"), QStringLiteral("0"),
+             QStringLiteral("--json")},
+            30000);
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        const nlohmann::json out = nlohmann::json::parse(r.out.toStdString());
+        QCOMPARE(out.at("late_solves").get<int>(), 0);
+        const koopman::Session s = koopman::loadSession(session.toStdString());
+        const koopman::Run& run = s.runs.at(0);
+        std::vector<bool> recorded(35, false);
+        std::map<std::uint64_t, double> applied;
+        for (koopman::Index i = 0; i < run.t.size(); ++i) {
+            const auto k = static_cast<std::uint64_t>(std::lround(run.t(i) * 10.0));
+            recorded.at(k) = true;
+            applied[k] = run.u(i, 0);
+        }
+        QCOMPARE(out.at("samples").get<koopman::Index>(), run.t.size());
+        std::map<std::uint64_t, double> sent;
+        for (const auto& m : received(log))
+            if (m.kind == koopman::protocol::MessageKind::Update)
+                sent[m.k] = m.values.at(0);
+        int held = 0;
+        for (std::uint64_t k = 1; k + 2 < recorded.size(); ++k) {
+            if (recorded[k] || !recorded[k + 1] || !recorded[k - 1])
+                continue;
+            QVERIFY2(!sent.count(k + 1), "no U k+1 without S k");
+            QVERIFY(sent.count(k + 2));
+            QCOMPARE(sent[k + 2], sent[k]);
+            QCOMPARE(sent[k + 2], applied[k + 1]);
+            ++held;
+        }
+        QCOMPARE(held, 4); // k = 6, 13, 20, 27
+        // Around the step (k = 20 withheld, the arm moving) the solves do move the input.
+        QVERIFY(std::abs(sent.at(23) - sent.at(22)) > 0.5);
     }
 
     void ctrlCLeavesTheRigSafeAndTheRunKept() {

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 
 namespace kwcli {
 
@@ -191,6 +192,29 @@ std::pair<int, int> rangeOption(const QCommandLineParser& parser, const QString&
     if (!okLo || !okHi || lo > hi)
         throw fail();
     return {lo, hi};
+}
+
+void ValueOptions::operator()(const char* name, const char* help, const char* valueName) const {
+    parser.addOption({QString::fromLatin1(name), QString::fromLatin1(help),
+                      QString::fromLatin1(valueName)});
+}
+
+std::vector<double> numberListOption(const QCommandLineParser& parser, const QString& name,
+                                     bool allowOpen) {
+    std::vector<double> values;
+    for (const QString& item : listOption(parser, name)) {
+        if (allowOpen && item == QLatin1String("-")) {
+            values.push_back(std::numeric_limits<double>::infinity());
+            continue;
+        }
+        bool ok = false;
+        const double v = item.toDouble(&ok);
+        if (!ok || !std::isfinite(v))
+            throw CliError("--" + name.toStdString() + ": '" + item.toStdString() +
+                           "' is not a number" + (allowOpen ? " (or - for none)" : ""));
+        values.push_back(v);
+    }
+    return values;
 }
 
 QStringList listOption(const QCommandLineParser& parser, const QString& name) {

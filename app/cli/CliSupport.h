@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <memory>
+#include <vector>
 #include <stdexcept>
 #include <string>
 
@@ -26,6 +27,11 @@ public:
 /// arguments `<command> MODEL.json` (analyze, predict, export).
 void addModelCommandArguments(QCommandLineParser& parser, const QString& command,
                               const QString& description);
+/// Adds options that take a value: `add("port", "Serial port …", "PATH")` for each.
+struct ValueOptions {
+    QCommandLineParser& parser;
+    void operator()(const char* name, const char* help, const char* valueName) const;
+};
 /// Adds `--plugin-dir DIR` (repeatable) to a command's parser.
 void addPluginDirOption(QCommandLineParser& parser);
 /// Adds `--json`.
@@ -71,6 +77,11 @@ void parseOrThrow(QCommandLineParser& parser, const QStringList& arguments,
                                               std::pair<int, int> fallback);
 /// "a,b,c" → list (empty entries rejected).
 [[nodiscard]] QStringList listOption(const QCommandLineParser& parser, const QString& name);
+
+/// "1.5,-2,3" → numbers, one per entry; with `allowOpen`, an entry "-" is +infinity (the
+/// caller reads it as "no bound"). A non-number or NaN → CliError naming the option.
+[[nodiscard]] std::vector<double> numberListOption(const QCommandLineParser& parser,
+                                                   const QString& name, bool allowOpen = false);
 
 /// One JSON document on stdout (pretty, 2 spaces), then a newline.
 void printJson(const nlohmann::json& document);

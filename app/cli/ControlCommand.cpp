@@ -41,10 +41,7 @@ void addControlOptions(QCommandLineParser& p) {
             "recorded into a session (inputs applied, outputs measured, aux = pressures and the\n"
             "reference as ref_<output>); a new DIR becomes a control session of that rig.\n"
             "Weights are in the model's scaled units: Q = q I, R = r I, S = s I."));
-    const auto add = [&p](const char* name, const char* help, const char* value) {
-        p.addOption(
-            {QString::fromLatin1(name), QString::fromLatin1(help), QString::fromLatin1(value)});
-    };
+    const ValueOptions add{p};
     add("virtual", "The virtual rig to control: soft2d or soft3d.", "RIG");
     add("port",
         "A rig on a serial port (a name or a path, e.g. /dev/ttyACM0 or a virtual rig's pty), "
@@ -66,6 +63,12 @@ void addControlOptions(QCommandLineParser& p) {
         "SEC");
     add("seed", "Seed of the virtual rig's sensor noise (default 0).", "S");
     add("qp", "minqp algorithm: quickqp (default), bleic, dense-aul, dense-ipm.", "ALGO");
+    add("y-min",
+        "Output bounds, lowest: one value per output in its units, - for none. Soft: a\n"
+        "plan widens them only where no input can keep them (docs/control.md).",
+        "Y1,Y2,...");
+    add("y-max", "Output bounds, highest: one value per output in its units, - for none.",
+        "Y1,Y2,...");
     addJsonOption(p);
     addPluginDirOption(p);
 }
@@ -174,6 +177,8 @@ int runControlCommand(const QStringList& arguments) {
     weights.s = doubleOption(parser, QStringLiteral("s"), 1.0, 0.0, 1e12);
     if (weights.q + weights.r + weights.s <= 0.0)
         throw CliError("--q, --r and --s are all 0: the plan would be undetermined");
+    weights.outputMin = numberListOption(parser, QStringLiteral("y-min"), true);
+    weights.outputMax = numberListOption(parser, QStringLiteral("y-max"), true);
     koopman::ControlRunPlan plan;
     plan.session = parser.value(QStringLiteral("session")).toStdString();
     plan.run = run;

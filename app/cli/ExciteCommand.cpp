@@ -26,10 +26,7 @@ int runExciteCommand(const QStringList& arguments) {
     parser.setApplicationDescription(QStringLiteral(
         "Print the excitation of METHOD.md section 9 (random levels joined by ramps, channels "
         "shifted by T/3) as CSV: t,u1,...,um at full precision."));
-    const auto add = [&parser](const char* name, const char* help, const char* value) {
-        parser.addOption(
-            {QString::fromLatin1(name), QString::fromLatin1(help), QString::fromLatin1(value)});
-    };
+    const ValueOptions add{parser};
     add("inputs", "Number of input channels m.", "M");
     add("lo", "Lowest level (e.g. 51.2 duty counts).", "A");
     add("hi", "Highest level (e.g. 153.6 or 102.4).", "B");

@@ -50,10 +50,7 @@ int runRecordCommand(const QStringList& arguments) {
         "with the excitation of METHOD.md section 9. The session is created from the rig's "
         "identity when DIR has no session.json. Exit 0: complete run; 1: run kept but "
         "incomplete (interrupted, disconnected); 2: bad input or no rig."));
-    const auto add = [&parser](const char* name, const char* help, const char* value) {
-        parser.addOption(
-            {QString::fromLatin1(name), QString::fromLatin1(help), QString::fromLatin1(value)});
-    };
+    const ValueOptions add{parser};
     add("port", "Serial port: a name (ttyACM0) or a path (/dev/ttyACM0, /dev/pts/3).", "PATH");
     add("baud", "Baud rate (default 115200).", "B");
     add("session", "Session folder to record into.", "DIR");

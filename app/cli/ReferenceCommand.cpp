@@ -29,10 +29,7 @@ void addReferenceOptions(QCommandLineParser& p) {
             "the centre of the range its training data covered, by --fraction of its half\n"
             "range; a --center or --amplitude that leaves the range is warned about and\n"
             "clipped to it (--allow-outside keeps it as asked)."));
-    const auto add = [&p](const char* name, const char* help, const char* value) {
-        p.addOption(
-            {QString::fromLatin1(name), QString::fromLatin1(help), QString::fromLatin1(value)});
-    };
+    const ValueOptions add{p};
     add("shape", "steps, sine, circle or figure8.", "SHAPE");
     add("out", "The REF.csv to write.", "REF.csv");
     add("duration", "Length after the settle time, s (default 60).", "SEC");
@@ -49,19 +46,6 @@ void addReferenceOptions(QCommandLineParser& p) {
                  QStringLiteral("Keep values outside the training range (still warned).")});
     addJsonOption(p);
     addPluginDirOption(p);
-}
-
-std::vector<double> numbersOption(const QCommandLineParser& p, const char* name) {
-    std::vector<double> values;
-    for (const QString& item : listOption(p, QString::fromLatin1(name))) {
-        bool ok = false;
-        const double v = item.toDouble(&ok);
-        if (!ok || !std::isfinite(v))
-            throw CliError(std::string("--") + name + ": '" + item.toStdString() +
-                           "' is not a number");
-        values.push_back(v);
-    }
-    return values;
 }
 
 int outputIndex(const koopman::ChannelList& outputs, const QString& name) {
@@ -105,8 +89,8 @@ int runReferenceCommand(const QStringList& arguments) {
     request.period = doubleOption(parser, QStringLiteral("period"), 20.0, 1e-9, 1e7);
     request.hold = doubleOption(parser, QStringLiteral("hold"), 12.0, 1e-9, 1e7);
     request.fraction = doubleOption(parser, QStringLiteral("fraction"), 0.5, 1e-9, 1e3);
-    request.center = numbersOption(parser, "center");
-    request.amplitude = numbersOption(parser, "amplitude");
+    request.center = numberListOption(parser, QStringLiteral("center"));
+    request.amplitude = numberListOption(parser, QStringLiteral("amplitude"));
     request.seed =
         static_cast<std::uint64_t>(intOption(parser, QStringLiteral("seed"), 0, 0, INT_MAX));
     request.clip = !parser.isSet(QStringLiteral("allow-outside"));

@@ -23,10 +23,7 @@ int runRigCommand(const QStringList& arguments) {
         "Serve a virtual rig on a new pseudo-terminal (PROTOCOL.md v1) and print its device "
         "path on the first line of stdout. Runs until Ctrl-C / SIGTERM, or until "
         "--disconnect-after closes the line."));
-    const auto add = [&parser](const char* name, const char* help, const char* value) {
-        parser.addOption(
-            {QString::fromLatin1(name), QString::fromLatin1(help), QString::fromLatin1(value)});
-    };
+    const ValueOptions add{parser};
     add("virtual", "The virtual rig: soft2d or soft3d.", "RIG");
     parser.addOption({QStringLiteral("pty"),
                       QStringLiteral("Serve on a new pseudo-terminal (the only transport).")});

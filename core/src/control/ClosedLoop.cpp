@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <ctime>
 
 namespace koopman {
@@ -86,6 +87,29 @@ MpcSettings mpcSettingsFor(const SavedModel& saved, const std::string& rigName, 
     }
     s.uMin = saved.scaling.scaleInputs(lo).row(0).transpose();
     s.uMax = saved.scaling.scaleInputs(hi).row(0).transpose();
+    if (!weights.outputMin.empty() || !weights.outputMax.empty()) {
+        const double inf = std::numeric_limits<double>::infinity();
+        s.yMin = Vector::Constant(n, -inf);
+        s.yMax = Vector::Constant(n, inf);
+        for (const auto* side : {&weights.outputMin, &weights.outputMax})
+            if (!side->empty() && side->size() != std::size_t(n))
+                throw InputError("output bounds: " + std::to_string(side->size()) +
+                                 " values for the model's " + std::to_string(n) + " outputs");
+        for (int j = 0; j < n; ++j) {
+            const ChannelScale& c = saved.scaling.outputs()[std::size_t(j)];
+            // −inf as a minimum and +inf as a maximum are "none"; the other way round is a
+            // bound no output can meet.
+            const double lo = weights.outputMin.empty() ? -inf : weights.outputMin[std::size_t(j)];
+            const double hi = weights.outputMax.empty() ? inf : weights.outputMax[std::size_t(j)];
+            const double low = lo == inf ? -inf : lo;
+            if (!(low <= hi))
+                throw InputError("output bounds of '" + saved.outputs[std::size_t(j)].name +
+                                 "': min " + std::to_string(lo) + " is above max " +
+                                 std::to_string(hi));
+            s.yMin(j) = std::isfinite(low) ? (low - c.center) / c.half : -inf;
+            s.yMax(j) = std::isfinite(hi) ? (hi - c.center) / c.half : inf;
+        }
+    }
     return s;
 }
 

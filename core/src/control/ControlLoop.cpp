@@ -189,6 +189,20 @@ nlohmann::json ControlLoop::entry(const nlohmann::json& details, double settle,
     control["r"] = toStd(settings.r);
     control["s"] = toStd(settings.s);
     control["qp"] = toString(settings.algorithm);
+    if (settings.yMin.size() > 0) {
+        // In the outputs' units, as the user gave them; null for a side without a bound.
+        nlohmann::json lo = nlohmann::json::array(), hi = nlohmann::json::array();
+        for (Index j = 0; j < settings.yMin.size(); ++j) {
+            const ChannelScale& c = saved_.scaling.outputs()[std::size_t(j)];
+            const auto physical = [&](double v) {
+                return std::isfinite(v) ? nlohmann::json(v * c.half + c.center) : nlohmann::json();
+            };
+            lo.push_back(physical(settings.yMin(j)));
+            hi.push_back(physical(settings.yMax(j)));
+        }
+        control["output_min"] = lo;
+        control["output_max"] = hi;
+    }
     control["settle"] = settle;
     if (outcome) {
         control["tracking_nrmse"] = outcome->trackingNrmse

@@ -276,6 +276,50 @@ private slots:
         QVERIFY2(circle.err.contains("two different outputs"), qPrintable(circle.err));
     }
 
+    void outputBoundsKeepTheFingerBelowTheSinesCrest() {
+        // soft2d-sine asks 20…70°; --y-max 60 must keep the measured angle near 60 (soft bounds
+        // on the model's prediction: the finger overshoots them by the model's error only),
+        // where the unbounded run goes past 68.
+        const QString ref = referenceFile("soft2d-sine.csv");
+        const auto run = [&](const QString& name, const QStringList& extra) {
+            const kwtest::CliRun r = kwtest::runKoopmanCli(
+                QStringList{QStringLiteral("control"), path(QStringLiteral("soft2d-linear.json")),
+                            QStringLiteral("--virtual"), QStringLiteral("soft2d"),
+                            QStringLiteral("--reference"), ref, QStringLiteral("--session"),
+                            path(QStringLiteral("bounded")), QStringLiteral("--run"), name,
+                            QStringLiteral("--json")}
+                << extra);
+            double top = -INFINITY;
+            const Table recorded =
+                readCsv(path(QStringLiteral("bounded/runs/")) + name + QStringLiteral(".csv"));
+            for (const auto& row : recorded.rows)
+                if (row[0] >= 10.0)
+                    top = std::max(top, row[recorded.column("angle")]);
+            return std::make_pair(r, top);
+        };
+        const auto open = run(QStringLiteral("open"), {});
+        QVERIFY2(open.first.exitCode == 0, qPrintable(open.first.err));
+        QVERIFY(open.second > 68.0);
+        const auto bounded =
+            run(QStringLiteral("capped"), {QStringLiteral("--y-max"), QStringLiteral("60")});
+        QVERIFY2(bounded.first.exitCode == 0, qPrintable(bounded.first.err));
+        qInfo("highest angle after settling: %.2f unbounded, %.2f with --y-max 60", open.second,
+              bounded.second);
+        QVERIFY(bounded.second <= 62.5);
+        const nlohmann::json out = nlohmann::json::parse(bounded.first.out.toStdString());
+        QCOMPARE(out.at("late_solves").get<int>(), 0);
+        const nlohmann::json s = readJson(path(QStringLiteral("bounded/session.json")));
+        const nlohmann::json& control = s.at("runs").back().at("recording").at("control");
+        KW_EXPECT_NEAR(control.at("output_max").at(0).get<double>(), 60.0, 1e-9);
+        QVERIFY(control.at("output_min").at(0).is_null());
+        // Bounds for two outputs on a one-output model: refused, naming the counts.
+        const auto wrong = run(QStringLiteral("wrong"), {QStringLiteral("--y-max"),
+                                                        QStringLiteral("60,70")});
+        QCOMPARE(wrong.first.exitCode, 2);
+        QVERIFY2(wrong.first.err.contains("2 values for the model's 1 outputs"),
+                 qPrintable(wrong.first.err));
+    }
+
     void durationHoldsTheReferencesLastValue() {
         // --duration past the reference's end: the run is that long, and the reference it
         // recorded (and tracked) holds the last row's value (METHOD.md §10).

@@ -26,12 +26,18 @@ struct ControlWeights {
     double r = 0.01;
     double s = 1.0;
     QpAlgorithm algorithm = QpAlgorithm::QuickQp;
+    /// Optional output bounds in the outputs' units, one per output (+infinity / −infinity:
+    /// none on that side); both empty: none. Soft (MpcSettings::yMin).
+    std::vector<double> outputMin;
+    std::vector<double> outputMax;
 };
 
 /// MPC settings for `saved` on `rig`: its weights, and the rig's input range (each `in`
 /// channel's MIN … MAX) in the model's scaled units; the time budget is the model's sample
-/// period (the rig's when the model has none). Throws InputError naming the first channel
-/// whose name differs between the model and the rig, or when their sample periods differ.
+/// period (the rig's when the model has none); the output bounds scaled as the model's
+/// outputs. Throws InputError naming the first channel whose name differs between the model
+/// and the rig, when their sample periods differ, or for output bounds of the wrong count or
+/// with min above max (naming the output).
 [[nodiscard]] MpcSettings mpcSettingsFor(const SavedModel& saved, const Rig& rig,
                                          const ControlWeights& weights);
 /// The same for a rig known by its channel table (a rig on a serial port: its handshake), named

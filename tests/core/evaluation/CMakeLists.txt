@@ -11,6 +11,9 @@ kw_add_test(test_fit_status SOURCES FitStatusTest.cpp ScriptedModel.h LIBS koopm
             LABELS core evaluation)
 kw_add_test(test_memory_budget SOURCES MemoryBudgetTest.cpp LIBS koopman_evaluation
             LABELS core evaluation)
+# The live overlay's predictor, checked against the KLM's A, B, C stepped by hand (control).
+kw_add_test(test_online_predictor SOURCES OnlinePredictorTest.cpp
+            LIBS koopman_evaluation koopman_rigs koopman_control LABELS core evaluation)
 kw_add_test(test_machine_rate SOURCES MachineRateTest.cpp LIBS koopman_evaluation
             LABELS core evaluation)
 kw_add_test(test_fit_runner SOURCES FitRunnerTest.cpp ScriptedModel.h PluginFixture.h

@@ -107,6 +107,7 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
     auto* serial = new SerialPanel(this);
     serial_ = serial;
     serial->setObjectName(QStringLiteral("serialPanel"));
+    serial->setModelPlugins(registry_.lookup());
     // In a scroll area: the panel's plots stacked are taller than a screen.
     auto* serialScroll = new QScrollArea(this);
     serialScroll->setWidget(serial);

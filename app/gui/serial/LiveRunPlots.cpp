@@ -63,6 +63,9 @@ void LiveRunPlots::setChannels(const koopman::protocol::RigDescription& rig) {
         tr("Duties %1 — dashed: planned, solid: applied by the rig").arg(names(rig.inputs)));
     pressures_->setToolTip(tr("Pressures %1").arg(names(rig.pressures)));
     outputs_->setToolTip(tr("Outputs %1").arg(names(rig.outputs)));
+    outputNames_.clear();
+    for (const auto& c : rig.outputs)
+        outputNames_ << QString::fromStdString(c.name);
     resetInputs(static_cast<int>(rig.inputs.size()));
 }
 
@@ -93,6 +96,8 @@ void LiveRunPlots::showPlan(const koopman::Matrix& plan, double samplePeriod, bo
 void LiveRunPlots::startRun() {
     for (QCustomPlot* p : {pressures_, outputs_})
         p->clearGraphs();
+    oneStep_.clear(); // clearGraphs deleted them
+    hStep_.clear();
     for (int c = channels_; c < inputs_->graphCount(); ++c)
         inputs_->graph(c)->data()->clear();
 }
@@ -113,8 +118,72 @@ void LiveRunPlots::addSample(double t, const QVector<double>& duties,
 void LiveRunPlots::replot(double end) {
     for (QCustomPlot* p : {inputs_, pressures_, outputs_}) {
         p->rescaleAxes();
+        if (p == outputs_ && !oneStep_.empty()) {
+            // The measured outputs set the y range: a model that runs away leaves the plot
+            // (visibly) instead of flattening the measurement into a line.
+            const int measured = outputs_->graphCount() - 2 * static_cast<int>(oneStep_.size());
+            for (int j = 0; j < measured; ++j)
+                outputs_->graph(j)->rescaleValueAxis(j > 0);
+            outputs_->yAxis->scaleRange(1.1);
+        }
         p->xAxis->setRange(0.0, end);
         p->replot(QCustomPlot::rpQueuedReplot);
+    }
+}
+
+void LiveRunPlots::removeOverlay() {
+    for (auto* list : {&oneStep_, &hStep_})
+        for (QCPGraph* g : *list)
+            outputs_->removeGraph(g);
+    oneStep_.clear();
+    hStep_.clear();
+    outputs_->legend->setVisible(false);
+}
+
+void LiveRunPlots::setOverlay(int horizon) {
+    removeOverlay();
+    overlayHorizon_ = horizon;
+    outputs_->replot(QCustomPlot::rpQueuedReplot);
+}
+
+// Created with the first prediction, after the measured graphs (graphs 0 … n−1 stay the
+// measured outputs): one-step dashed, h-step dotted, both darker than the measured line.
+void LiveRunPlots::ensureOverlay(int outputs) {
+    if (overlayHorizon_ < 1 || static_cast<int>(oneStep_.size()) == outputs)
+        return;
+    removeOverlay();
+    ensureSerialGraphs(outputs_, outputs);
+    for (int j = 0; j < outputs; ++j) {
+        const QString name = j < outputNames_.size() ? outputNames_[j] : tr("y%1").arg(j + 1);
+        outputs_->graph(j)->setName(name);
+        QCPGraph* one = outputs_->addGraph();
+        one->setPen(QPen(QColor(0xe6, 0x7e, 0x22).darker(100 + 25 * j), 1.6, Qt::DashLine));
+        one->setName(tr("%1 one-step").arg(name));
+        QCPGraph* ahead = outputs_->addGraph();
+        ahead->setPen(QPen(QColor(0x8e, 0x44, 0xad).darker(100 + 25 * j), 1.8, Qt::DotLine));
+        ahead->setName(tr("%1 %2-step").arg(name).arg(overlayHorizon_));
+        oneStep_.push_back(one);
+        hStep_.push_back(ahead);
+    }
+    QFont small = outputs_->font();
+    small.setPointSizeF(small.pointSizeF() * 0.8);
+    outputs_->legend->setFont(small);
+    outputs_->legend->setRowSpacing(0);
+    outputs_->legend->setVisible(true);
+    outputs_->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignLeft);
+}
+
+void LiveRunPlots::addPrediction(double t, const std::optional<koopman::Vector>& oneStep,
+                                 const std::optional<koopman::Vector>& hStep) {
+    const std::optional<koopman::Vector>& any = oneStep ? oneStep : hStep;
+    if (overlayHorizon_ < 1 || !any)
+        return;
+    ensureOverlay(static_cast<int>(any->size()));
+    for (std::size_t j = 0; j < oneStep_.size(); ++j) {
+        if (oneStep && static_cast<koopman::Index>(j) < oneStep->size())
+            oneStep_[j]->addData(t, (*oneStep)(koopman::Index(j)));
+        if (hStep && static_cast<koopman::Index>(j) < hStep->size())
+            hStep_[j]->addData(t, (*hStep)(koopman::Index(j)));
     }
 }
 

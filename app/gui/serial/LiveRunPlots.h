@@ -2,13 +2,19 @@
 /// @file LiveRunPlots.h
 /// @brief The Serial panel's Live page: the duties (the planned excitation dashed under the
 /// duties the rig applied), the chamber pressures and the outputs of the run being recorded,
-/// on one time axis that spans the whole planned run.
+/// on one time axis that spans the whole planned run; with a model chosen (ModelOverlay), its
+/// one-step and h-step predictions over the measured outputs.
 #include "koopman/Types.h"
 #include "koopman/protocol/RigDescription.h"
 
+#include <QStringList>
 #include <QVector>
 #include <QWidget>
 
+#include <optional>
+#include <vector>
+
+class QCPGraph;
 class QCustomPlot;
 
 namespace kw {
@@ -40,11 +46,24 @@ public:
     /// Redraws with time over [0, end]: the plots grow to the right, never rescale in x.
     void replot(double end);
 
+    /// From now on, per output two more graphs "<name> one-step" and "<name> <h>-step" (a
+    /// legend names them); the previous ones go. 0: no overlay.
+    void setOverlay(int horizon);
+    /// A model's predictions of the sample at `t` (absent ones are not drawn).
+    void addPrediction(double t, const std::optional<koopman::Vector>& oneStep,
+                       const std::optional<koopman::Vector>& hStep);
+
 private:
+    void removeOverlay();
+    void ensureOverlay(int outputs);
+
     QCustomPlot* inputs_ = nullptr;
     QCustomPlot* pressures_ = nullptr;
     QCustomPlot* outputs_ = nullptr;
     int channels_ = 0;
+    QStringList outputNames_;
+    int overlayHorizon_ = 0;
+    std::vector<QCPGraph*> oneStep_, hStep_; ///< per output, in outputs_
 };
 
 } // namespace kw

@@ -3,6 +3,8 @@
 #include "gui/plots/PlotStyle.h"
 #include "gui/panels/ElidedLabel.h"
 #include "gui/serial/LiveRunPlots.h"
+#include "gui/serial/ModelChooser.h"
+#include "gui/serial/ModelOverlay.h"
 #include "gui/serial/RecordingFolder.h"
 #include "gui/serial/RigIdentityText.h"
 #include "gui/serial/RunNames.h"
@@ -238,14 +240,25 @@ void SerialPanel::buildUi() {
                                "from one level to the next"));
     grid->setColumnStretch(1, 1);
     grid->setColumnStretch(3, 1);
+    auto* chooser = new ModelChooser(excitation); // the model drawn over the live outputs
+    grid->addWidget(chooser, 5, 0, 1, 4);
     preview_ = makeSerialPlot(tr("planned duty"), excitation);
     preview_->setObjectName(QStringLiteral("excitationPreview"));
-    grid->addWidget(preview_, 5, 0, 1, 4);
-    grid->setRowStretch(5, 1);
+    grid->addWidget(preview_, 6, 0, 1, 4);
+    grid->setRowStretch(6, 1);
     pages_->addTab(excitation, tr("Excitation"));
 
-    live_ = new LiveRunPlots(pages_);
-    pages_->addTab(live_, tr("Live"));
+    // The Live page: the overlay's running NRMSE, one line, above the plots.
+    auto* livePage = new QWidget(pages_);
+    auto* liveLayout = new QVBoxLayout(livePage);
+    liveLayout->setContentsMargins(2, 2, 2, 0);
+    liveLayout->setSpacing(0);
+    auto* scores = new ElidedLabel(1, livePage);
+    live_ = new LiveRunPlots(livePage);
+    liveLayout->addWidget(scores);
+    liveLayout->addWidget(live_, 1);
+    pages_->addTab(livePage, tr("Live"));
+    overlay_ = new ModelOverlay(chooser, live_, scores, this);
 
     // Esc reaches the emergency stop from anywhere in the window.
     auto* esc = new QShortcut(QKeySequence(Qt::Key_Escape), this);
@@ -268,6 +281,10 @@ void SerialPanel::buildUi() {
         connect(s, &QDoubleSpinBox::valueChanged, this, &SerialPanel::updatePreview);
     connect(seed_, &QSpinBox::valueChanged, this, &SerialPanel::updatePreview);
     connect(duration_, &QDoubleSpinBox::valueChanged, this, &SerialPanel::checkTarget);
+}
+
+void SerialPanel::setModelPlugins(koopman::PluginLookup plugins) {
+    overlay_->setPlugins(std::move(plugins));
 }
 
 void SerialPanel::setSessionFolder(const QString& folder) {
@@ -459,6 +476,7 @@ void SerialPanel::connectTo(const QString& path) {
     connect(recorder_, &kw::serial::Recorder::identified, this, &SerialPanel::onIdentified);
     connect(recorder_, &kw::serial::Recorder::ready, this, &SerialPanel::onReady);
     connect(recorder_, &kw::serial::Recorder::sampleRecorded, this, &SerialPanel::onSample);
+    overlay_->listenTo(recorder_);
     connect(recorder_, &kw::serial::Recorder::progress, this, &SerialPanel::onProgress);
     connect(recorder_, &kw::serial::Recorder::runFinished, this, &SerialPanel::onRunFinished);
     connect(recorder_, &kw::serial::Recorder::safeReported, this, &SerialPanel::onSafeReported);
@@ -501,6 +519,7 @@ void SerialPanel::onIdentified() {
     }
     preview_->yAxis->setLabel(unitLabel(tr("duty"), rig_.inputs));
     live_->setChannels(rig_);
+    overlay_->setRig(rig_);
     QSettings().setValue(kPortKey, portPath()); // remembered: next time it is preselected
     updatePreview();
     showStatus(tr("Connected to %1.").arg(connectedPath_));
@@ -521,6 +540,7 @@ void SerialPanel::startRecording() {
     if (!recorder_ || !ready_ || recording_ || !blocker_.isEmpty())
         return;
     live_->startRun();
+    overlay_->startRun();
     const kw::serial::RecordingPlan plan = currentPlan();
     QMetaObject::invokeMethod(recorder_, [r = recorder_, plan] {
         r->setPlan(plan);
@@ -530,7 +550,7 @@ void SerialPanel::startRecording() {
     ready_ = false;
     elapsed_.start();
     replotTimer_.start();
-    pages_->setCurrentIndex(pages_->indexOf(live_)); // watch it live
+    pages_->setCurrentIndex(pages_->indexOf(live_->parentWidget())); // watch it live
     showStatus(tr("Recording %1 …").arg(run_->text()));
     onProgress(0, 0, 0, 0, static_cast<qulonglong>(previewExcitation().rows()));
     updateButtons();

@@ -12,6 +12,7 @@
 /// Start is offered only when the run can be recorded: the session's channels and sample
 /// period are the rig's and the run name is free — otherwise the reason is shown and nothing
 /// is sent to the rig.
+#include "koopman/evaluation/FitRunner.h"
 #include "koopman/protocol/RigDescription.h"
 #include "serial/Recorder.h"
 #include "serial/RecorderThread.h"
@@ -41,6 +42,7 @@ namespace kw {
 
 class ElidedLabel;
 class LiveRunPlots;
+class ModelOverlay;
 
 /// @brief A QWidget the main window docks ("Serial").
 class SerialPanel : public QWidget {
@@ -51,6 +53,8 @@ public:
 
     /// The session folder new runs go to (the main window passes the open session's folder).
     void setSessionFolder(const QString& folder);
+    /// The plugins a saved model chosen for the live overlay is rebuilt with.
+    void setModelPlugins(koopman::PluginLookup plugins);
     /// The excitation the current settings give over the planned duration, one row a sample.
     [[nodiscard]] koopman::Matrix previewExcitation() const;
     /// True while a run is being recorded (quitting asks first).
@@ -119,7 +123,8 @@ private:
     QPushButton* emergency_ = nullptr;
     QTabWidget* pages_ = nullptr;       ///< Rig, Excitation, Live
     QCustomPlot* preview_ = nullptr;    ///< the planned excitation (Excitation page)
-    LiveRunPlots* live_ = nullptr;      ///< the Live page
+    LiveRunPlots* live_ = nullptr;      ///< the Live page's plots
+    ModelOverlay* overlay_ = nullptr;   ///< the model drawn over the live outputs
     QPushButton* newSession_ = nullptr; ///< offered when the session is not the rig's
     ElidedLabel* blockerLabel_ = nullptr;
     ElidedLabel* counters_ = nullptr;

@@ -15,4 +15,8 @@ add_dependencies(test_rig_record_cli koopman-cli)
 if(TARGET koopman_gui)
     kw_add_test(test_serial_panel SOURCES SerialPanelTest.cpp LIBS koopman_gui koopman_serial
                 LABELS gui serial TIMEOUT 120)
+    # The live model overlay: a KLM fitted on a recorded run, drawn over the next one.
+    kw_add_test(test_model_overlay SOURCES ModelOverlayTest.cpp RigHarness.h
+                LIBS koopman_gui koopman_serial LABELS gui serial TIMEOUT 120)
+    add_dependencies(test_model_overlay kw_basis_monomial kw_model_linear)
 endif()

@@ -1,0 +1,45 @@
+#pragma once
+/// @file ModelChooser.h
+/// @brief The run setup's model row (Excitation page): which saved model (MODEL.json) to
+/// overlay on the live outputs — "None" or a file — the horizon h of the h-step prediction,
+/// and why a model was refused. Only widgets: ModelOverlay decides; the running NRMSE is a
+/// line of the Live page.
+#include <QWidget>
+
+class QComboBox;
+class QLabel;
+class QPushButton;
+class QSpinBox;
+
+namespace kw {
+
+class ModelChooser : public QWidget {
+    Q_OBJECT
+public:
+    explicit ModelChooser(QWidget* parent = nullptr);
+
+    /// Adds `path` to the list (once) and selects it, as the file dialog does.
+    void chooseFile(const QString& path);
+    /// Selects "None".
+    void chooseNone();
+    /// The chosen MODEL.json, empty for "None".
+    [[nodiscard]] QString modelFile() const;
+    [[nodiscard]] int horizon() const;
+    /// Why the chosen model is not drawn (empty: it is, or none is chosen).
+    void setProblem(const QString& text);
+
+signals:
+    /// The user chose a file or "None" (empty path).
+    void modelChanged(const QString& path);
+    void horizonChanged(int h);
+
+private:
+    void browse();
+
+    QComboBox* model_ = nullptr;
+    QPushButton* open_ = nullptr;
+    QSpinBox* horizon_ = nullptr;
+    QLabel* problem_ = nullptr;
+};
+
+} // namespace kw

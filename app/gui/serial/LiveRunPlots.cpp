@@ -138,6 +138,13 @@ void LiveRunPlots::removeOverlay() {
     oneStep_.clear();
     hStep_.clear();
     outputs_->legend->setVisible(false);
+    // Back inside the axis rect, hidden, so that its row above the plot goes too.
+    if (outputs_->legend->layout() == outputs_->plotLayout()) {
+        outputs_->plotLayout()->take(outputs_->legend);
+        outputs_->plotLayout()->simplify();
+        outputs_->axisRect()->insetLayout()->addElement(outputs_->legend,
+                                                        Qt::AlignTop | Qt::AlignRight);
+    }
 }
 
 void LiveRunPlots::setOverlay(int horizon) {
@@ -165,12 +172,28 @@ void LiveRunPlots::ensureOverlay(int outputs) {
         oneStep_.push_back(one);
         hStep_.push_back(ahead);
     }
+    // The legend is one line above the axis rect, not inside it: inside, it covered most of
+    // a plot 70 px high (seen at 1366x768).
+    QCPLegend* legend = outputs_->legend;
+    if (legend->layout() != outputs_->plotLayout()) {
+        outputs_->axisRect()->insetLayout()->take(legend);
+        outputs_->plotLayout()->insertRow(0);
+        outputs_->plotLayout()->addElement(0, 0, legend);
+        outputs_->plotLayout()->setRowStretchFactor(0, 0.001);
+        outputs_->plotLayout()->setRowSpacing(0);
+    }
     QFont small = outputs_->font();
     small.setPointSizeF(small.pointSizeF() * 0.8);
-    outputs_->legend->setFont(small);
-    outputs_->legend->setRowSpacing(0);
-    outputs_->legend->setVisible(true);
-    outputs_->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignLeft);
+    legend->setFont(small);
+    legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
+    legend->setWrap(3);
+    legend->setBorderPen(Qt::NoPen);
+    legend->setBrush(Qt::NoBrush);
+    legend->setMargins(QMargins(0, 0, 0, 0));
+    legend->setRowSpacing(0);
+    legend->setColumnSpacing(6);
+    legend->setIconSize(18, 8);
+    legend->setVisible(true);
 }
 
 void LiveRunPlots::addPrediction(double t, const std::optional<koopman::Vector>& oneStep,

@@ -17,6 +17,7 @@
 #include "gui/panels/SessionPanel.h"
 #include "gui/plots/PlotExport.h"
 #ifdef KW_HAVE_SERIAL
+#include "gui/FittedModelLink.h"
 #include "gui/serial/SerialPanel.h"
 #endif
 #include "jobs/JobRunner.h"
@@ -108,6 +109,7 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
     serial_ = serial;
     serial->setObjectName(QStringLiteral("serialPanel"));
     serial->setModelPlugins(registry_.lookup());
+    new FittedModelLink(results_, serial, registry_.lookup(), this); // the selected fit, offered
     // In a scroll area: the panel's plots stacked are taller than a screen.
     auto* serialScroll = new QScrollArea(this);
     serialScroll->setWidget(serial);

@@ -10,6 +10,9 @@
 
 namespace kw {
 
+// No file path starts with U+0001: the fitted entry's data can never be a chosen file.
+const QString ModelChooser::kFitted = QStringLiteral("\u0001fitted");
+
 ModelChooser::ModelChooser(QWidget* parent) : QWidget(parent) {
     auto* grid = new QGridLayout(this);
     grid->setContentsMargins(0, 0, 0, 0);
@@ -66,6 +69,34 @@ void ModelChooser::chooseFile(const QString& path) {
     }
     model_->setCurrentIndex(at);
     emit modelChanged(path);
+}
+
+void ModelChooser::setFitted(const QString& label) {
+    const int at = model_->findData(kFitted);
+    const bool chosen = at >= 0 && model_->currentIndex() == at;
+    if (label.isEmpty()) {
+        if (at >= 0)
+            model_->removeItem(at);
+        if (chosen)
+            chooseNone();
+        return;
+    }
+    if (at >= 0) {
+        model_->setItemText(at, label);
+    } else {
+        model_->insertItem(1, label, kFitted);
+        model_->setItemData(1, tr("The fit selected in the Results table"), Qt::ToolTipRole);
+    }
+    if (chosen)
+        emit modelChanged(kFitted); // another fit selected: the overlay takes it
+}
+
+void ModelChooser::chooseFitted() {
+    const int at = model_->findData(kFitted);
+    if (at < 0)
+        return;
+    model_->setCurrentIndex(at);
+    emit modelChanged(kFitted);
 }
 
 void ModelChooser::chooseNone() {

@@ -1,7 +1,8 @@
 #pragma once
 /// @file ModelChooser.h
 /// @brief The run setup's model row (Excitation page): which saved model (MODEL.json) to
-/// overlay on the live outputs — "None" or a file — the horizon h of the h-step prediction,
+/// overlay on the live outputs — "None", the fit selected in the Results table, or a file
+/// — the horizon h of the h-step prediction,
 /// and why a model was refused. Only widgets: ModelOverlay decides; the running NRMSE is a
 /// line of the Live page.
 #include <QWidget>
@@ -22,6 +23,13 @@ public:
     void chooseFile(const QString& path);
     /// Selects "None".
     void chooseNone();
+    /// Offers the fit selected in the main window as the entry `label` (empty: no such
+    /// entry). When that entry is chosen, a new fit offered is taken at once.
+    void setFitted(const QString& label);
+    /// Selects the fitted entry (when offered).
+    void chooseFitted();
+    /// The data of the fitted entry, as modelChanged() reports it.
+    static const QString kFitted;
     /// The chosen MODEL.json, empty for "None".
     [[nodiscard]] QString modelFile() const;
     [[nodiscard]] int horizon() const;

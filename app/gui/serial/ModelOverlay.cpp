@@ -53,10 +53,25 @@ void ModelOverlay::setPlugins(koopman::PluginLookup plugins) {
     havePlugins_ = true;
 }
 
+void ModelOverlay::offerFitted(const QString& label, std::function<koopman::SavedModel()> make) {
+    fitted_ = std::move(make);
+    chooser_->setFitted(fitted_ ? label : QString());
+}
+
 void ModelOverlay::load(const QString& path) {
     model_.reset();
     problem_.clear();
-    if (!path.isEmpty()) {
+    if (path == ModelChooser::kFitted) {
+        try {
+            if (!fitted_)
+                throw std::runtime_error("no fit is selected");
+            model_ = std::make_shared<const koopman::SavedModel>(fitted_());
+        } catch (const std::exception& e) {
+            showProblem(tr("The selected fit is not usable: %1").arg(QString::fromUtf8(e.what())));
+            restart();
+            return;
+        }
+    } else if (!path.isEmpty()) {
         try {
             if (!havePlugins_)
                 throw std::runtime_error("no model plugins are loaded");

@@ -13,6 +13,7 @@
 #include <QString>
 #include <QThread>
 
+#include <functional>
 #include <memory>
 
 namespace kw::serial {
@@ -34,6 +35,9 @@ public:
 
     /// The plugins saved models are rebuilt with (the main window's registry).
     void setPlugins(koopman::PluginLookup plugins);
+    /// The fit selected in the main window, as a saved model made on demand (`make`, null:
+    /// none), offered in the chooser as `label`.
+    void offerFitted(const QString& label, std::function<koopman::SavedModel()> make);
     /// The identified rig: a model whose channels or Ts differ is refused, naming them.
     void setRig(const koopman::protocol::RigDescription& rig);
     /// Feeds the recorder's samples to the worker (queued; the recorder lives on its thread).
@@ -58,6 +62,7 @@ private:
     LiveRunPlots* plots_;
     ElidedLabel* scores_;
     koopman::PluginLookup plugins_;
+    std::function<koopman::SavedModel()> fitted_;
     bool havePlugins_ = false;
     std::shared_ptr<const koopman::SavedModel> model_;
     QString problem_;

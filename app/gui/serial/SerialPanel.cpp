@@ -287,6 +287,11 @@ void SerialPanel::setModelPlugins(koopman::PluginLookup plugins) {
     overlay_->setPlugins(std::move(plugins));
 }
 
+void SerialPanel::offerFittedModel(const QString& label,
+                                   std::function<koopman::SavedModel()> make) {
+    overlay_->offerFitted(label, std::move(make));
+}
+
 void SerialPanel::setSessionFolder(const QString& folder) {
     session_->setText(folder);
     checkTarget();

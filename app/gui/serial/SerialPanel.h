@@ -13,6 +13,7 @@
 /// period are the rig's and the run name is free — otherwise the reason is shown and nothing
 /// is sent to the rig.
 #include "koopman/evaluation/FitRunner.h"
+#include "koopman/evaluation/SavedModel.h"
 #include "koopman/protocol/RigDescription.h"
 #include "serial/Recorder.h"
 #include "serial/RecorderThread.h"
@@ -22,6 +23,7 @@
 #include <QTimer>
 #include <QWidget>
 
+#include <functional>
 #include <memory>
 
 class QComboBox;
@@ -55,6 +57,8 @@ public:
     void setSessionFolder(const QString& folder);
     /// The plugins a saved model chosen for the live overlay is rebuilt with.
     void setModelPlugins(koopman::PluginLookup plugins);
+    /// Offers the fit selected in the main window to the overlay (`make` null: none).
+    void offerFittedModel(const QString& label, std::function<koopman::SavedModel()> make);
     /// The excitation the current settings give over the planned duration, one row a sample.
     [[nodiscard]] koopman::Matrix previewExcitation() const;
     /// True while a run is being recorded (quitting asks first).

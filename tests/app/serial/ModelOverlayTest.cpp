@@ -3,7 +3,8 @@
 // a second run is recorded, and the Live page's outputs plot holds the one-step and 10-step
 // predictions of koopman::OnlinePredictor run over the recorded file (count, times and
 // values), the NRMSE line shows its running NRMSE; a model whose output channel or Ts is not
-// the rig's is refused with the channel named.
+// the rig's is refused with the channel named; the fit selected in the main window's Results
+// table is offered as a model too.
 #include "GuiFixture.h"
 #include "RigHarness.h"
 
@@ -12,6 +13,7 @@
 #include "koopman/data/SessionIo.h"
 #include "koopman/evaluation/OnlinePredictor.h"
 #include "koopman/evaluation/SavedModel.h"
+#include "koopman/rigs/RigSession.h"
 
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -196,9 +198,64 @@ private slots:
         chooser->chooseFile(slowerFile);
         QVERIFY2(problem->text().contains(QStringLiteral("sample period")), qPrintable(problem->text()));
 
+        // The fit selected in the main window, offered without a file: chosen, it draws the
+        // next run; withdrawn (no fit selected), the chooser falls back to None.
+        const koopman::PluginLookup lookup = plugins_->lookup();
+        panel.offerFittedModel(QStringLiteral("Selected fit: linear monomial"), [savedJson, lookup] {
+            return koopman::loadSavedModel(savedJson, lookup);
+        });
+        auto* combo = panel.findChild<QComboBox*>(QStringLiteral("overlayModel"));
+        QVERIFY(combo->findText(QStringLiteral("Selected fit: linear monomial")) >= 0);
+        chooser->chooseFitted();
+        QVERIFY2(problem->text().isEmpty(), qPrintable(problem->text()));
+        duration->setValue(2.0); // 20 samples: 18 one-step and 9 ten-step points
+        QTRY_VERIFY_WITH_TIMEOUT(start->isEnabled(), 5000);
+        QTest::mouseClick(start, Qt::LeftButton);
+        QTRY_COMPARE_WITH_TIMEOUT(recorded.count(), 3, 20000);
+        QTRY_VERIFY_WITH_TIMEOUT(graphNamed(outputs, name + QStringLiteral(" 10-step")) &&
+                                     graphNamed(outputs, name + QStringLiteral(" 10-step"))
+                                             ->dataCount() == 9,
+                                 5000);
+        QCOMPARE(graphNamed(outputs, name + QStringLiteral(" one-step"))->dataCount(), 18);
+        panel.offerFittedModel(QString(), nullptr);
+        QCOMPARE(combo->findText(QStringLiteral("Selected fit: linear monomial")), -1);
+        QCOMPARE(chooser->modelFile(), QString());
+
         chooser->chooseNone();
         QVERIFY(problem->text().isEmpty() && problem->isHidden());
         QVERIFY2(nrmse->text().startsWith(QStringLiteral("No model")), qPrintable(nrmse->text()));
+    }
+
+    void offersTheFitSelectedInTheMainWindow() {
+        kw::MainWindow window(*plugins_);
+        koopman::SimulationPlan plan = koopman::defaultSimulationPlan("soft2d");
+        plan.samples = 300;
+        plan.split = 250;
+        auto session = std::make_shared<const koopman::Session>(koopman::simulateSession(plan));
+        koopman::FitRequest request;
+        request.config.model = "linear";
+        request.config.basis = "monomial";
+        request.config.delays = 1;
+        request.config.basisParams = {{"degree", 2}};
+        auto outcome = std::make_shared<const koopman::FitOutcome>(
+            koopman::runFit(*session, request, plugins_->lookup()));
+        kw::ResultSource source;
+        source.session = session;
+        source.name = QStringLiteral("sim");
+        window.resultsPanel()->addFit(outcome, source, true);
+        auto* combo = window.findChild<QComboBox*>(QStringLiteral("overlayModel"));
+        QVERIFY(combo);
+        const QString label = QStringLiteral("Selected fit: linear monomial ρ=2 d=1");
+        QTRY_VERIFY_WITH_TIMEOUT(combo->findText(label) >= 0, 2000);
+        auto* chooser = window.findChild<kw::ModelChooser*>();
+        chooser->chooseFitted();
+        auto* problem = window.findChild<QLabel*>(QStringLiteral("overlayProblem"));
+        QVERIFY2(problem->text().isEmpty(), qPrintable(problem->text()));
+        QCOMPARE(combo->currentText(), label);
+        // No row selected any more: the entry goes, and the chooser is back at None.
+        window.resultsPanel()->clear();
+        QTRY_COMPARE_WITH_TIMEOUT(combo->findText(label), -1, 2000);
+        QCOMPARE(chooser->modelFile(), QString());
     }
 };
 

@@ -26,10 +26,10 @@ void FittedModelLink::follow() {
                               .arg(c.delays);
     // Made only when chosen, through MODEL.json's own writer and reader: the overlay gets
     // exactly what saving the fit would give, and a model object of its own for its thread.
-    serial_->offerFittedModel(label, [outcome = e->outcome, session = e->session,
-                                      plugins = plugins_] {
-        return koopman::loadSavedModel(koopman::savedModelJson(*outcome, *session), plugins);
-    });
+    serial_->offerFittedModel(
+        label, [outcome = e->outcome, session = e->session, plugins = plugins_] {
+            return koopman::loadSavedModel(koopman::savedModelJson(*outcome, *session), plugins);
+        });
 }
 
 } // namespace kw

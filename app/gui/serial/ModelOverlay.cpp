@@ -165,14 +165,13 @@ QString ModelOverlay::scoreText(const koopman::OnlinePrediction& p) const {
     QStringList parts;
     const std::size_t n = p.oneStepNrmse.size();
     for (std::size_t j = 0; j < n; ++j) {
-        const QString text = tr("one-step %1 · %2-step %3")
-                                 .arg(number(p.oneStepNrmse[j]))
-                                 .arg(h)
-                                 .arg(number(j < p.hStepNrmse.size() ? p.hStepNrmse[j]
-                                                                     : std::nullopt));
-        const QString name = j < rig_.outputs.size()
-                                 ? QString::fromStdString(rig_.outputs[j].name)
-                                 : QString();
+        const QString text =
+            tr("one-step %1 · %2-step %3")
+                .arg(number(p.oneStepNrmse[j]))
+                .arg(h)
+                .arg(number(j < p.hStepNrmse.size() ? p.hStepNrmse[j] : std::nullopt));
+        const QString name =
+            j < rig_.outputs.size() ? QString::fromStdString(rig_.outputs[j].name) : QString();
         parts << (n > 1 && !name.isEmpty() ? name + QStringLiteral(": ") + text : text);
     }
     return tr("NRMSE ") + parts.join(QStringLiteral("; "));

@@ -28,8 +28,8 @@ public:
     using QObject::QObject;
 
     /// Predicts with `model` from the next sample on, from an empty history (null: stops).
-    void begin(std::shared_ptr<const koopman::SavedModel> model, int horizon,
-               double samplePeriod, unsigned generation);
+    void begin(std::shared_ptr<const koopman::SavedModel> model, int horizon, double samplePeriod,
+               unsigned generation);
     /// The recorder's sampleRecorded, queued here: one push to the predictor.
     void onSample(qulonglong row, double t, const QVector<double>& duties,
                   const QVector<double>& pressures, const QVector<double>& outputs);

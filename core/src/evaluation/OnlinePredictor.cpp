@@ -127,8 +127,8 @@ namespace {
 
 void compare(const ChannelList& expected, const ChannelList& actual, const std::string& kind) {
     if (expected.size() != actual.size())
-        throw InputError("the model was fitted on " + std::to_string(expected.size()) + " " +
-                         kind + " channel(s) but the rig has " + std::to_string(actual.size()));
+        throw InputError("the model was fitted on " + std::to_string(expected.size()) + " " + kind +
+                         " channel(s) but the rig has " + std::to_string(actual.size()));
     for (std::size_t i = 0; i < expected.size(); ++i)
         if (expected[i].name != actual[i].name)
             throw InputError(kind + " channel " + std::to_string(i + 1) + ": the model expects '" +
@@ -144,8 +144,7 @@ void checkRigMatchesModel(const SavedModel& saved, const ChannelList& inputs,
     // A model saved before sample periods were recorded (0) cannot be checked; any other
     // difference beyond rounding of the printed Ts is a different rig setting.
     if (saved.samplePeriod > 0.0 &&
-        std::abs(saved.samplePeriod - samplePeriod) > 1e-9 * std::max(1.0, samplePeriod))
-    {
+        std::abs(saved.samplePeriod - samplePeriod) > 1e-9 * std::max(1.0, samplePeriod)) {
         std::ostringstream text;
         text << "sample period: the model was fitted at Ts = " << saved.samplePeriod
              << " s but the rig samples at Ts = " << samplePeriod << " s";

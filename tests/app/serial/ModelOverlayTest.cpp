@@ -129,7 +129,7 @@ private slots:
             if (last.hStep)
                 ahead.emplace_back(run->t(k), *last.hStep);
         }
-        QCOMPARE(one.size(), std::size_t(60 - 2));  // k = d+1 … K−1, d = 1
+        QCOMPARE(one.size(), std::size_t(60 - 2));    // k = d+1 … K−1, d = 1
         QCOMPARE(ahead.size(), std::size_t(60 - 11)); // k = d+h … K−1
 
         auto* outputs = panel.findChild<QCustomPlot*>(QStringLiteral("liveOutputs"));
@@ -140,7 +140,8 @@ private slots:
         QTRY_COMPARE_WITH_TIMEOUT(aheadGraph->dataCount(), int(ahead.size()), 5000);
         QCOMPARE(oneGraph->dataCount(), int(one.size()));
         QVERIFY(outputs->legend->visible());
-        const auto same = [](QCPGraph* g, const std::vector<std::pair<double, koopman::Vector>>& e) {
+        const auto same = [](QCPGraph* g,
+                             const std::vector<std::pair<double, koopman::Vector>>& e) {
             for (int i = 0; i < g->dataCount(); ++i) {
                 const auto p = g->data()->at(i);
                 const double want = e[std::size_t(i)].second(0);
@@ -196,14 +197,15 @@ private slots:
         const QString slowerFile = rig.dir.filePath(QStringLiteral("MODEL-slow.json"));
         writeJson(slowerFile, slower);
         chooser->chooseFile(slowerFile);
-        QVERIFY2(problem->text().contains(QStringLiteral("sample period")), qPrintable(problem->text()));
+        QVERIFY2(problem->text().contains(QStringLiteral("sample period")),
+                 qPrintable(problem->text()));
 
         // The fit selected in the main window, offered without a file: chosen, it draws the
         // next run; withdrawn (no fit selected), the chooser falls back to None.
         const koopman::PluginLookup lookup = plugins_->lookup();
-        panel.offerFittedModel(QStringLiteral("Selected fit: linear monomial"), [savedJson, lookup] {
-            return koopman::loadSavedModel(savedJson, lookup);
-        });
+        panel.offerFittedModel(
+            QStringLiteral("Selected fit: linear monomial"),
+            [savedJson, lookup] { return koopman::loadSavedModel(savedJson, lookup); });
         auto* combo = panel.findChild<QComboBox*>(QStringLiteral("overlayModel"));
         QVERIFY(combo->findText(QStringLiteral("Selected fit: linear monomial")) >= 0);
         chooser->chooseFitted();
@@ -212,10 +214,10 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(start->isEnabled(), 5000);
         QTest::mouseClick(start, Qt::LeftButton);
         QTRY_COMPARE_WITH_TIMEOUT(recorded.count(), 3, 20000);
-        QTRY_VERIFY_WITH_TIMEOUT(graphNamed(outputs, name + QStringLiteral(" 10-step")) &&
-                                     graphNamed(outputs, name + QStringLiteral(" 10-step"))
-                                             ->dataCount() == 9,
-                                 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(
+            graphNamed(outputs, name + QStringLiteral(" 10-step")) &&
+                graphNamed(outputs, name + QStringLiteral(" 10-step"))->dataCount() == 9,
+            5000);
         QCOMPARE(graphNamed(outputs, name + QStringLiteral(" one-step"))->dataCount(), 18);
         panel.offerFittedModel(QString(), nullptr);
         QCOMPARE(combo->findText(QStringLiteral("Selected fit: linear monomial")), -1);

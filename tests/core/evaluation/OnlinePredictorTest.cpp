@@ -98,7 +98,8 @@ private slots:
             };
             if (last.hStep) {
                 ++hCount;
-                QVERIFY2(relativeGap(*last.hStep, byHand(h)) < 1e-12, qPrintable(QString::number(k)));
+                QVERIFY2(relativeGap(*last.hStep, byHand(h)) < 1e-12,
+                         qPrintable(QString::number(k)));
                 const Vector viaModel = saved.scaling.unscaleOutputs(own.y.row(k)).row(0);
                 QVERIFY(relativeGap(*last.hStep, viaModel) < 1e-12);
                 measuredH.conservativeResize(hCount, Eigen::NoChange);
@@ -122,8 +123,8 @@ private slots:
         // §7's NRMSE directly over the same samples, and through the model's scored rows.
         const auto directH = koopman::nrmsePerOutput(measuredH, predictedH);
         const auto direct1 = koopman::nrmsePerOutput(measured1, predicted1);
-        const auto scaledH = koopman::nrmsePerOutput(ys.bottomRows(K - d - h),
-                                                     own.y.bottomRows(K - d - h));
+        const auto scaledH =
+            koopman::nrmsePerOutput(ys.bottomRows(K - d - h), own.y.bottomRows(K - d - h));
         QCOMPARE(last.hStepNrmse.size(), directH.size());
         for (std::size_t j = 0; j < directH.size(); ++j) {
             QVERIFY(last.hStepNrmse[j] && directH[j] && last.oneStepNrmse[j] && direct1[j]);
@@ -136,11 +137,13 @@ private slots:
 
         // cut(): the history goes, the score stays; reset(): both go (a new run).
         online.cut();
-        const koopman::OnlinePrediction afterCut = online.push(u.row(0).transpose(), y.row(0).transpose());
+        const koopman::OnlinePrediction afterCut =
+            online.push(u.row(0).transpose(), y.row(0).transpose());
         QVERIFY(!afterCut.oneStep && !afterCut.hStep);
         QCOMPARE(*afterCut.hStepNrmse.front(), *last.hStepNrmse.front());
         online.reset();
-        const koopman::OnlinePrediction fresh = online.push(u.row(0).transpose(), y.row(0).transpose());
+        const koopman::OnlinePrediction fresh =
+            online.push(u.row(0).transpose(), y.row(0).transpose());
         QCOMPARE(fresh.sample, Index(0));
         QVERIFY(!fresh.oneStep && !fresh.hStep);
         QVERIFY(!fresh.oneStepNrmse.front() && !fresh.hStepNrmse.front());
@@ -148,7 +151,8 @@ private slots:
 
     void scalarLinearModelInClosedForm() {
         // y_{k+1} = a y_k + b u_k, noise-free: a KLM with d = 0 on a degree-1 basis holds it
-        // exactly, so ŷ_k = a y_{k−1} + b u_{k−1} and ŷ_k^(h) = a^h y_{k−h} + Σ a^{h−1−s} b u_{k−h+s}.
+        // exactly, so ŷ_k = a y_{k−1} + b u_{k−1} and ŷ_k^(h) = a^h y_{k−h} + Σ a^{h−1−s} b
+        // u_{k−h+s}.
         const double a = 0.9, b = 0.25;
         const Index K = 400;
         koopman::Session session;
@@ -215,15 +219,16 @@ private slots:
         koopman::SavedModel saved = fitAndReload(session, "monomial", 1, 1);
         QVERIFY(messageOf([&] { koopman::OnlinePredictor bad(saved, 0); }).contains("horizon"));
         koopman::OnlinePredictor online(saved, 3);
-        QVERIFY(messageOf([&] { (void)online.push(Vector::Zero(2), Vector::Zero(1)); })
-                    .contains("2 inputs"));
+        QVERIFY(messageOf([&] {
+                    (void)online.push(Vector::Zero(2), Vector::Zero(1));
+                }).contains("2 inputs"));
 
         // The rig's channels and Ts against the model's.
         koopman::ChannelList ins = session.inputs, outs = session.outputs;
         koopman::checkRigMatchesModel(saved, ins, outs, session.samplePeriod);
         outs.front().name = "bend";
-        const QString named =
-            messageOf([&] { koopman::checkRigMatchesModel(saved, ins, outs, session.samplePeriod); });
+        const QString named = messageOf(
+            [&] { koopman::checkRigMatchesModel(saved, ins, outs, session.samplePeriod); });
         QVERIFY2(named.contains("output channel 1") && named.contains("'bend'") &&
                      named.contains(QString::fromStdString(session.outputs.front().name)),
                  qPrintable(named));
@@ -232,7 +237,8 @@ private slots:
         QVERIFY2(ts.contains("sample period") && ts.contains("0.05"), qPrintable(ts));
         ins.push_back({"extra", "counts"});
         QVERIFY(messageOf([&] {
-                    koopman::checkRigMatchesModel(saved, ins, session.outputs, session.samplePeriod);
+                    koopman::checkRigMatchesModel(saved, ins, session.outputs,
+                                                  session.samplePeriod);
                 }).contains("input channel"));
 
         saved.modelId = "ssm";

@@ -38,9 +38,9 @@ private:
 
 /// @brief One sample's predictions, in the physical units of the outputs.
 struct OnlinePrediction {
-    Index sample = 0;               ///< k: the sample's index since the last reset() or cut()
-    std::optional<Vector> oneStep;  ///< ŷ_k from ζ_{k−1}; absent for k < d + 1 or if diverged
-    std::optional<Vector> hStep;    ///< ŷ_k from ζ_{k−h}; absent for k < d + h or if diverged
+    Index sample = 0;              ///< k: the sample's index since the last reset() or cut()
+    std::optional<Vector> oneStep; ///< ŷ_k from ζ_{k−1}; absent for k < d + 1 or if diverged
+    std::optional<Vector> hStep;   ///< ŷ_k from ζ_{k−h}; absent for k < d + h or if diverged
     std::vector<std::optional<double>> oneStepNrmse; ///< running, per output
     std::vector<std::optional<double>> hStepNrmse;   ///< running, per output
 };

@@ -4,6 +4,7 @@
 // recorder's MpcInputPolicy); this file only reads the options and prints the outcome.
 #include "cli/CliSupport.h"
 #include "cli/Commands.h"
+#include "cli/PortRecording.h"
 
 #include "koopman/Error.h"
 #include "koopman/control/ClosedLoop.h"
@@ -12,12 +13,8 @@
 
 #include "serial/MpcInputPolicy.h"
 #include "serial/Recorder.h"
-#include "serial/RecorderThread.h"
-#include "serial/SerialPortTransport.h"
-#include "serial/TerminationSignals.h"
 
 #include <QCommandLineParser>
-#include <QEventLoop>
 
 #include <climits>
 #include <cmath>
@@ -114,28 +111,8 @@ int runOnPort(const QString& port, int baud, kw::serial::MpcRunSpec spec,
     plan.role = koopman::RunRole::Test;
     auto policy = std::make_shared<kw::serial::MpcInputPolicy>(std::move(spec));
     plan.inputs = policy;
-    kw::serial::RecorderThread recording(QStringLiteral("control"));
-    kw::serial::Recorder* recorder =
-        recording.launch(plan, std::make_unique<kw::serial::SerialPortTransport>(port, baud));
-    QEventLoop loop;
-    QObject::connect(recorder, &kw::serial::Recorder::finished, &loop, &QEventLoop::quit,
-                     Qt::QueuedConnection);
-    QObject::connect(recorder, &kw::serial::Recorder::identified, &loop, [](const QString& rig) {
-        printError(QStringLiteral("koopman-cli control: rig ready: ") + rig);
-    });
-    QObject::connect(
-        recorder, &kw::serial::Recorder::rigReported, &loop, [](int code, const QString& text) {
-            printError(QStringLiteral("koopman-cli control: rig says E %1 %2").arg(code).arg(text));
-        });
-    kw::serial::TerminationSignals termination;
-    QObject::connect(&termination, &kw::serial::TerminationSignals::requested, recorder,
-                     [recorder](int number) {
-                         recorder->abort(kw::serial::TerminationSignals::describe(number));
-                     });
-    QMetaObject::invokeMethod(recorder, &kw::serial::Recorder::start, Qt::QueuedConnection);
-    loop.exec();
-    const kw::serial::RecordingOutcome recorded = recorder->outcome();
-    recording.release(); // the thread joined: the policy is this thread's to read now
+    const kw::serial::RecordingOutcome recorded =
+        recordOnPort(plan, port, baud, QStringLiteral("control"));
 
     if (!recorded.runCreated)
         throw CliError(recorded.reason);

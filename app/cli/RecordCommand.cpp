@@ -3,14 +3,11 @@
 // runs on its own thread; Ctrl-C / SIGTERM / SIGHUP leave the rig safe and the run on record.
 #include "cli/CliSupport.h"
 #include "cli/Commands.h"
+#include "cli/PortRecording.h"
 
 #include "serial/Recorder.h"
-#include "serial/RecorderThread.h"
-#include "serial/SerialPortTransport.h"
-#include "serial/TerminationSignals.h"
 
 #include <QCoreApplication>
-#include <QEventLoop>
 
 #include <climits>
 #include <csignal>
@@ -98,34 +95,8 @@ int runRecordCommand(const QStringList& arguments) {
         throw CliError(std::string("--run: ") + e.what());
     }
 
-    // The recording lives on its own thread (with the serial port it is given); this one only
-    // waits and relays messages. `recording` owns both and joins the thread on every way out.
-    kw::serial::RecorderThread recording(QStringLiteral("recorder"));
-    kw::serial::Recorder* recorder =
-        recording.launch(plan, std::make_unique<kw::serial::SerialPortTransport>(port, baud));
-    QEventLoop loop;
-    QObject::connect(recorder, &kw::serial::Recorder::finished, &loop, &QEventLoop::quit,
-                     Qt::QueuedConnection);
-    QObject::connect(recorder, &kw::serial::Recorder::identified, &loop, [](const QString& rig) {
-        printError(QStringLiteral("koopman-cli record: rig ready: ") + rig);
-    });
-    QObject::connect(recorder, &kw::serial::Recorder::stalled, &loop, [](double silent) {
-        printError(
-            QStringLiteral("koopman-cli record: stall: no sample for %1 s").arg(silent, 0, 'f', 2));
-    });
-    QObject::connect(
-        recorder, &kw::serial::Recorder::rigReported, &loop, [](int code, const QString& text) {
-            printError(QStringLiteral("koopman-cli record: rig says E %1 %2").arg(code).arg(text));
-        });
-    kw::serial::TerminationSignals termination;
-    QObject::connect(&termination, &kw::serial::TerminationSignals::requested, recorder,
-                     [recorder](int number) {
-                         recorder->abort(kw::serial::TerminationSignals::describe(number));
-                     });
-    QMetaObject::invokeMethod(recorder, &kw::serial::Recorder::start, Qt::QueuedConnection);
-    loop.exec();
-    const kw::serial::RecordingOutcome outcome = recorder->outcome();
-    recording.release();
+    const kw::serial::RecordingOutcome outcome =
+        recordOnPort(plan, port, baud, QStringLiteral("record"));
 
     if (!outcome.runCreated)
         throw CliError(outcome.reason);

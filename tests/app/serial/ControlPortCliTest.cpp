@@ -18,6 +18,8 @@
 #include <QFile>
 #include <QProcess>
 #include <QTemporaryDir>
+#include "RigProcess.h"
+
 #include <QtTest>
 
 #include <nlohmann/json.hpp>
@@ -33,27 +35,9 @@
 namespace {
 const QString kCli = QStringLiteral(KW_BIN_DIR "/koopman-cli");
 
-/// `koopman-cli rig --virtual soft2d --pty --log …` at real time (speed 1) as a process.
-struct RealTimeRig {
-    QProcess process;
-    QString port;
-    bool start(const QString& logPath) {
-        process.start(kCli, {QStringLiteral("rig"), QStringLiteral("--virtual"),
-                             QStringLiteral("soft2d"), QStringLiteral("--pty"),
-                             QStringLiteral("--log"), logPath});
-        if (!process.waitForStarted(5000))
-            return false;
-        for (int i = 0; i < 100 && !process.canReadLine(); ++i)
-            process.waitForReadyRead(50);
-        port = QString::fromLocal8Bit(process.readLine()).trimmed();
-        return port.startsWith(QStringLiteral("/dev/"));
-    }
-    ~RealTimeRig() {
-        if (process.state() != QProcess::NotRunning) {
-            process.terminate();
-            process.waitForFinished(5000);
-        }
-    }
+/// The rig at real time (speed 1): the controller's timing is what these tests are about.
+struct RealTimeRig : kwtest::RigProcess {
+    bool start(const QString& logPath) { return kwtest::RigProcess::start(kCli, logPath); }
 };
 
 /// The commands the rig received (`rx` lines of its log), parsed.

@@ -7,6 +7,8 @@
 #include <QFile>
 #include <QProcess>
 #include <QTemporaryDir>
+#include "RigProcess.h"
+
 #include <QtTest>
 
 #include <QDir>
@@ -31,30 +33,12 @@ int countLines(const QString& path, const QByteArray& needle) {
         n += line.startsWith(needle) ? 1 : 0;
     return n;
 }
-/// `koopman-cli rig --virtual soft2d --pty --speed 20 --log …` as a process.
-struct RigProcess {
-    QProcess process;
-    QString port;
-    QString log;
+/// The rig at 20 times real time (recording tests need no clock).
+struct RigProcess : kwtest::RigProcess {
     bool start(const QString& logPath, const QStringList& extra = {}) {
-        log = logPath;
-        process.start(kCli, QStringList{QStringLiteral("rig"), QStringLiteral("--virtual"),
-                                        QStringLiteral("soft2d"), QStringLiteral("--pty"),
-                                        QStringLiteral("--speed"), QStringLiteral("20"),
-                                        QStringLiteral("--log"), logPath} +
-                                extra);
-        if (!process.waitForStarted(5000))
-            return false;
-        for (int i = 0; i < 100 && !process.canReadLine(); ++i)
-            process.waitForReadyRead(50);
-        port = QString::fromLocal8Bit(process.readLine()).trimmed();
-        return port.startsWith(QStringLiteral("/dev/"));
-    }
-    ~RigProcess() {
-        if (process.state() != QProcess::NotRunning) {
-            process.terminate();
-            process.waitForFinished(5000);
-        }
+        return kwtest::RigProcess::start(kCli, logPath,
+                                         QStringList{QStringLiteral("--speed"), QStringLiteral("20")} +
+                                             extra);
     }
 };
 

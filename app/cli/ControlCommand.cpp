@@ -59,7 +59,11 @@ void addControlOptions(QCommandLineParser& p) {
         "held past its end).",
         "SEC");
     add("seed", "Seed of the virtual rig's sensor noise (default 0).", "S");
-    add("qp", "minqp algorithm: quickqp (default), bleic, dense-aul, dense-ipm.", "ALGO");
+    add("qp",
+        "minqp algorithm: quickqp, bleic, dense-aul, dense-ipm (default: quickqp for a\n"
+        "linear model, dense-ipm for a bilinear one; with --y-min/--y-max quickqp, which\n"
+        "takes box constraints only, becomes dense-ipm).",
+        "ALGO");
     add("y-min",
         "Output bounds, lowest: one value per output in its units, - for none. Soft: a\n"
         "plan widens them only where no input can keep them (docs/control.md).",

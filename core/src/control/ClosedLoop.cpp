@@ -78,7 +78,8 @@ MpcSettings mpcSettingsFor(const SavedModel& saved, const std::string& rigName, 
     const auto m = static_cast<int>(saved.inputs.size());
     MpcSettings s = defaultMpcSettings(n, m, weights.q, weights.r, weights.s);
     s.horizon = weights.horizon;
-    s.algorithm = weights.algorithm;
+    s.algorithm = weights.algorithm.value_or(saved.modelId == "bilinear" ? QpAlgorithm::DenseIpm
+                                                                         : QpAlgorithm::QuickQp);
     s.budgetSeconds = ts;
     Matrix lo(1, m), hi(1, m);
     for (int i = 0; i < m; ++i) {
@@ -109,6 +110,9 @@ MpcSettings mpcSettingsFor(const SavedModel& saved, const std::string& rigName, 
             s.yMin(j) = std::isfinite(low) ? (low - c.center) / c.half : -inf;
             s.yMax(j) = std::isfinite(hi) ? (hi - c.center) / c.half : inf;
         }
+        // QuickQP takes box constraints only; the run's entry names the solver that ran.
+        if (s.algorithm == QpAlgorithm::QuickQp)
+            s.algorithm = QpAlgorithm::DenseIpm;
     }
     return s;
 }

@@ -108,6 +108,7 @@ private slots:
         fitModel(QStringLiteral("soft2d"));
         fitModel(QStringLiteral("soft3d"));
         fitModel(QStringLiteral("soft2d"), QStringLiteral("bilinear"));
+        fitModel(QStringLiteral("soft3d"), QStringLiteral("bilinear"));
     }
 
     void tracksTheShippedReferences_data() {
@@ -129,8 +130,11 @@ private slots:
         QTest::newRow("soft3d figure-eight") << "soft3d"
                                              << "soft3d-figure8.csv"
                                              << "linear";
-        // The KBM by one SQP step a sample: the finger only (on the arm it is not reliable,
-        // docs/control.md).
+        // The KBM by one SQP step a sample, its QPs by the dense interior point (QuickQP took up to 0.6 s
+        // on the arm's, docs/control.md).
+        QTest::newRow("soft3d figure-eight, KBM") << "soft3d"
+                                                  << "soft3d-figure8.csv"
+                                                  << "bilinear";
         QTest::newRow("soft2d steps, KBM") << "soft2d"
                                            << "soft2d-steps.csv"
                                            << "bilinear";

@@ -25,7 +25,10 @@ struct ControlWeights {
     double q = 1.0;
     double r = 0.01;
     double s = 1.0;
-    QpAlgorithm algorithm = QpAlgorithm::QuickQp;
+    /// Unset: QuickQP for a KLM, ALGLIB's dense interior point for a KBM, whose QPs are
+    /// formed again every sample and which QuickQP solved slowly (0.6 s) on the 3D arm
+    /// (docs/control.md).
+    std::optional<QpAlgorithm> algorithm;
     /// Optional output bounds in the outputs' units, one per output (+infinity / −infinity:
     /// none on that side); both empty: none. Soft (MpcSettings::yMin).
     std::vector<double> outputMin;

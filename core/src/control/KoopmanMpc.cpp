@@ -262,7 +262,9 @@ MpcDecision KoopmanMpc::decide(const Vector& z, const Matrix& preview,
         shifted.head((np - 1) * m) = plan_.tail((np - 1) * m);
         shifted.tail(m) = plan_.tail(m);
     }
-    shifted = shifted.cwiseMax(qpLowerBound()).cwiseMin(qpUpperBound());
+    // The bounds of U only: with output bounds the QP's variables end in the slacks.
+    shifted = shifted.cwiseMax(qpLowerBound().head(np * m))
+                  .cwiseMin(qpUpperBound().head(np * m));
 
     const auto started = std::chrono::steady_clock::now();
     if (predictor_.bilinear()) {

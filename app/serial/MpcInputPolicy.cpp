@@ -54,7 +54,14 @@ void MpcInputPolicy::recorded(std::uint64_t k, const koopman::protocol::SampleVa
 }
 
 std::vector<double> MpcInputPolicy::next(std::uint64_t k, const koopman::protocol::SampleValues&) {
-    return toStd(loop_->decideNext(static_cast<koopman::Index>(k)));
+    const koopman::Index at = static_cast<koopman::Index>(k);
+    std::vector<double> duties = toStd(loop_->decideNext(at));
+    // The Recorder sends U k+1 when this returns, so the rollout (N_p model steps, far less
+    // than the solve) is paid only with a listener; a held input made no new plan.
+    if (planListener_)
+        if (koopman::PlannedOutputs planned = loop_->plannedOutputs(); planned.first == at + 1)
+            planListener_(planned);
+    return duties;
 }
 
 std::vector<double> MpcInputPolicy::extraAuxAt(std::uint64_t k) const {

@@ -8,6 +8,7 @@
 #include "koopman/control/ClosedLoop.h"
 #include "koopman/control/ControlLoop.h"
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -48,6 +49,12 @@ public:
     /// `kind: "control"` and the `control` entry (with the results once finished).
     [[nodiscard]] nlohmann::json annotation(bool finished) const override;
 
+    /// Hears each new plan's predicted outputs (ControlLoop::plannedOutputs) on the recorder's
+    /// thread, right after the plan's input is decided: a GUI turns it into a queued signal and
+    /// does no numerical work itself. Set it before the run; without one nothing is rolled out.
+    using PlanListener = std::function<void(const koopman::PlannedOutputs&)>;
+    void setPlanListener(PlanListener listener) { planListener_ = std::move(listener); }
+
     /// The run so far (valid after begin(); read it once the Recorder is finished).
     [[nodiscard]] koopman::ControlOutcome outcome() const;
     [[nodiscard]] bool begun() const { return loop_ != nullptr; }
@@ -59,6 +66,7 @@ private:
     koopman::ChannelList refChannels_;
     std::unique_ptr<koopman::KoopmanMpc> mpc_;
     std::unique_ptr<koopman::ControlLoop> loop_;
+    PlanListener planListener_;
 };
 
 } // namespace kw::serial

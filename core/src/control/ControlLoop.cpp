@@ -62,6 +62,7 @@ ControlLoop::ControlLoop(const SavedModel& saved, KoopmanMpc& mpc, const Referen
     yPhysical_ = Matrix::Zero(samples, n);
     seen_.assign(static_cast<std::size_t>(samples), 0);
     mpc_.restart();
+    planFirst_ = -1;
 }
 
 Vector ControlLoop::restDuties() const {
@@ -127,6 +128,7 @@ Vector ControlLoop::decideAt(Index k, const Vector& outputs) {
         z, saved_.scaling.scaleOutputs(reference_.preview(k, mpc_.settings().horizon)),
         previous);
     count(decision);
+    keepPlan(k, z, decision);
     return physical(decision.u);
 }
 
@@ -149,7 +151,32 @@ Vector ControlLoop::decideNext(Index k) {
         next, saved_.scaling.scaleOutputs(reference_.preview(k + 1, mpc_.settings().horizon)),
         uk);
     count(decision);
+    keepPlan(k + 1, next, decision);
     return physical(decision.u);
+}
+
+void ControlLoop::keepPlan(Index first, const Vector& start, const MpcDecision& decision) {
+    planFirst_ = first;
+    planStart_ = start;
+    plan_ = decision.plan;
+}
+
+PlannedOutputs ControlLoop::plannedOutputs() const {
+    PlannedOutputs out;
+    if (planFirst_ < 0)
+        return out;
+    const LiftedPredictor& model = mpc_.predictor();
+    const Index m = model.b.cols(), horizon = plan_.size() / m;
+    Matrix scaled(horizon + 1, model.c.rows());
+    Vector z = planStart_;
+    scaled.row(0) = (model.c * z).transpose();
+    for (Index j = 0; j < horizon; ++j) {
+        z = model.step(z, plan_.segment(j * m, m));
+        scaled.row(j + 1) = (model.c * z).transpose();
+    }
+    out.first = planFirst_;
+    out.outputs = saved_.scaling.unscaleOutputs(scaled);
+    return out;
 }
 
 ControlOutcome ControlLoop::outcome(double settle, double ts) const {
@@ -205,9 +232,8 @@ nlohmann::json ControlLoop::entry(const nlohmann::json& details, double settle,
     }
     control["settle"] = settle;
     if (outcome) {
-        control["tracking_nrmse"] = outcome->trackingNrmse
-                                        ? nlohmann::json(*outcome->trackingNrmse)
-                                        : nlohmann::json();
+        control["tracking_nrmse"] =
+            outcome->trackingNrmse ? nlohmann::json(*outcome->trackingNrmse) : nlohmann::json();
         control["late_solves"] = outcome->lateSolves;
     }
     return control;

@@ -4,3 +4,5 @@ kw_add_test(test_control_reference SOURCES ReferenceTest.cpp LIBS koopman_contro
             LABELS core control)
 kw_add_test(test_reference_generator SOURCES ReferenceGeneratorTest.cpp LIBS koopman_control
             LABELS core control)
+kw_add_test(test_control_loop_plan SOURCES ControlLoopPlanTest.cpp LIBS koopman_control
+            LABELS core control)

@@ -31,6 +31,14 @@ struct ControlOutcome {
     std::filesystem::path runFile;
 };
 
+/// @brief The outputs the last plan predicts, in the outputs' units: row i is ŷ at sample
+/// `first + i` (i = 0 … N_p), from the state the plan started at (i = 0) stepped through the
+/// model with the plan's inputs. `first` is −1 before any plan was made.
+struct PlannedOutputs {
+    Index first = -1;
+    Matrix outputs; ///< (N_p + 1) x n
+};
+
 /// @brief The loop around a KoopmanMpc for one run of at most `samples` samples. Sample k's
 /// measured outputs and applied inputs are kept (scaled, as the model sees them) so that every
 /// decision relifts z_k = ψ(ζ_k) from them (METHOD.md §10); before ζ_k exists (k < d) the rig
@@ -63,6 +71,11 @@ public:
     /// Records the duties the rig applied during sample k (lock-step).
     void applied(Index k, const Vector& duties);
 
+    /// The last plan's predicted outputs (the live plot's prediction over the horizon). Rolled
+    /// out through the model's own step (a KBM's bilinear one too), so for a KLM it equals the
+    /// condensed F z + G U the QP used. Costs N_p model steps; call it only when it is wanted.
+    [[nodiscard]] PlannedOutputs plannedOutputs() const;
+
     /// Tracking NRMSE over the recorded samples with t = k·ts ≥ settle, and the solve times.
     [[nodiscard]] ControlOutcome outcome(double settle, double ts) const;
     /// The `recording.control` entry: `details`, the horizon, the weight diagonals, qp and
@@ -75,6 +88,7 @@ private:
     [[nodiscard]] bool known(Index from, Index to) const; ///< rows from … to all recorded
     [[nodiscard]] Vector physical(const Vector& scaledInput) const;
     void count(const MpcDecision& decision);
+    void keepPlan(Index first, const Vector& start, const MpcDecision& decision);
 
     const SavedModel& saved_;
     KoopmanMpc& mpc_;
@@ -86,6 +100,8 @@ private:
     std::vector<Index> order_; ///< the recorded k, in arrival order
     std::vector<double> solveMs_;
     Index late_ = 0;
+    Index planFirst_ = -1; ///< the sample the last plan starts at (its state planStart_)
+    Vector planStart_, plan_;
 };
 
 /// Tracking NRMSE of METHOD.md §10 over rows `first` … of y and r (K x n): §7's NRMSE with

@@ -6,6 +6,10 @@ target_include_directories(koopman_gui PUBLIC "${KW_APP_DIR}")
 target_link_libraries(koopman_gui PUBLIC koopman_jobs koopman_report koopman_registry koopman_core
     koopman_buildinfo Qt6::Widgets Qt6::PrintSupport Qt6::Svg QCustomPlotQt6::QCustomPlotQt6
     PRIVATE kw_warnings)
+# The Control tab's reference dialog opens the shipped references: installed in share/, or,
+# from a build tree, the source tree's.
+target_compile_definitions(koopman_gui PRIVATE
+    KW_SOURCE_REFERENCES="${CMAKE_SOURCE_DIR}/resources/references")
 if(TARGET koopman_serial)
     target_link_libraries(koopman_gui PUBLIC koopman_serial Qt6::SerialPort)
     target_compile_definitions(koopman_gui PUBLIC KW_HAVE_SERIAL=1)

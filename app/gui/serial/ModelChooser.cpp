@@ -112,6 +112,17 @@ int ModelChooser::horizon() const {
     return horizon_->value();
 }
 
+void ModelChooser::configure(const QString& prefix, const QString& modelTip,
+                             const QString& horizonPrefix, const QString& horizonTip) {
+    model_->setObjectName(prefix + QStringLiteral("Model"));
+    model_->setToolTip(modelTip);
+    open_->setObjectName(prefix + QStringLiteral("Open"));
+    horizon_->setObjectName(prefix + QStringLiteral("Horizon"));
+    horizon_->setPrefix(horizonPrefix);
+    horizon_->setToolTip(horizonTip);
+    problem_->setObjectName(prefix + QStringLiteral("Problem"));
+}
+
 void ModelChooser::setProblem(const QString& text) {
     problem_->setText(text);
     problem_->setToolTip(text);

@@ -1,10 +1,9 @@
 #pragma once
 /// @file ModelChooser.h
-/// @brief The run setup's model row (Excitation page): which saved model (MODEL.json) to
-/// overlay on the live outputs — "None", the fit selected in the Results table, or a file
-/// — the horizon h of the h-step prediction,
-/// and why a model was refused. Only widgets: ModelOverlay decides; the running NRMSE is a
-/// line of the Live page.
+/// @brief The run setup's model row (Excitation page; the Control tab has one too): which saved
+/// model (MODEL.json) to overlay on the live outputs — "None", the fit selected in the Results
+/// table, or a file — the horizon h of the h-step prediction, and why a model was refused. Only
+/// widgets: ModelOverlay decides; the running NRMSE is a line of the Live page.
 #include <QWidget>
 
 class QComboBox;
@@ -33,6 +32,10 @@ public:
     /// The chosen MODEL.json, empty for "None".
     [[nodiscard]] QString modelFile() const;
     [[nodiscard]] int horizon() const;
+    /// For another use than the overlay (the Control tab: the horizon is N_p): object names
+    /// `<prefix>Model`, `<prefix>Open`, `<prefix>Horizon`, `<prefix>Problem` and the tooltips.
+    void configure(const QString& prefix, const QString& modelTip, const QString& horizonPrefix,
+                   const QString& horizonTip);
     /// Why the chosen model is not drawn (empty: it is, or none is chosen).
     void setProblem(const QString& text);
 

@@ -2,6 +2,7 @@
 
 #include "gui/plots/PlotStyle.h"
 #include "gui/panels/ElidedLabel.h"
+#include "gui/serial/ControlTab.h"
 #include "gui/serial/LiveRunPlots.h"
 #include "gui/serial/ModelChooser.h"
 #include "gui/serial/ModelOverlay.h"
@@ -259,6 +260,7 @@ void SerialPanel::buildUi() {
     liveLayout->addWidget(live_, 1);
     pages_->addTab(livePage, tr("Live"));
     overlay_ = new ModelOverlay(chooser, live_, scores, this);
+    pages_->addTab(control_ = new ControlTab(pages_), tr("Control"));
 
     // Esc reaches the emergency stop from anywhere in the window.
     auto* esc = new QShortcut(QKeySequence(Qt::Key_Escape), this);
@@ -267,7 +269,10 @@ void SerialPanel::buildUi() {
     connect(emergency_, &QPushButton::clicked, this, &SerialPanel::emergencyStop);
     connect(refresh_, &QPushButton::clicked, this, &SerialPanel::refreshPorts);
     connect(connect_, &QPushButton::clicked, this, &SerialPanel::toggleConnection);
-    connect(start_, &QPushButton::clicked, this, &SerialPanel::startRecording);
+    connect(start_, &QPushButton::clicked, this, [this] { startRecording(currentPlan()); });
+    connect(control_, &ControlTab::startRequested, this, &SerialPanel::startRecording);
+    connect(control_, &ControlTab::stopRequested, this, &SerialPanel::stopRecording);
+    connect(control_, &ControlTab::message, this, &SerialPanel::message);
     connect(stop_, &QPushButton::clicked, this, &SerialPanel::stopRecording);
     connect(browse, &QPushButton::clicked, this, [this] {
         const QString dir = QFileDialog::getExistingDirectory(this, tr("Session folder"));
@@ -284,16 +289,19 @@ void SerialPanel::buildUi() {
 }
 
 void SerialPanel::setModelPlugins(koopman::PluginLookup plugins) {
+    control_->setPlugins(plugins);
     overlay_->setPlugins(std::move(plugins));
 }
 
 void SerialPanel::offerFittedModel(const QString& label,
                                    std::function<koopman::SavedModel()> make) {
+    control_->offerFitted(label, make);
     overlay_->offerFitted(label, std::move(make));
 }
 
 void SerialPanel::setSessionFolder(const QString& folder) {
     session_->setText(folder);
+    control_->setSessionFolder(folder);
     checkTarget();
 }
 
@@ -525,6 +533,7 @@ void SerialPanel::onIdentified() {
     preview_->yAxis->setLabel(unitLabel(tr("duty"), rig_.inputs));
     live_->setChannels(rig_);
     overlay_->setRig(rig_);
+    control_->setRig(rig_, connectedPath_, recorder_); // connected after the panel's slots
     QSettings().setValue(kPortKey, portPath()); // remembered: next time it is preselected
     updatePreview();
     showStatus(tr("Connected to %1.").arg(connectedPath_));
@@ -540,13 +549,13 @@ void SerialPanel::onReady() {
     updateButtons();
 }
 
-void SerialPanel::startRecording() {
-    checkTarget();
-    if (!recorder_ || !ready_ || recording_ || !blocker_.isEmpty())
+void SerialPanel::startRecording(const kw::serial::RecordingPlan& plan) {
+    checkTarget(); // the blocker is the Excitation page's; the Control tab checks its own
+    if (!recorder_ || !ready_ || recording_ || (!plan.inputs && !blocker_.isEmpty()))
         return;
     live_->startRun();
     overlay_->startRun();
-    const kw::serial::RecordingPlan plan = currentPlan();
+    running_ = plan;
     QMetaObject::invokeMethod(recorder_, [r = recorder_, plan] {
         r->setPlan(plan);
         r->start();
@@ -555,9 +564,9 @@ void SerialPanel::startRecording() {
     ready_ = false;
     elapsed_.start();
     replotTimer_.start();
-    pages_->setCurrentIndex(pages_->indexOf(live_->parentWidget())); // watch it live
-    showStatus(tr("Recording %1 …").arg(run_->text()));
-    onProgress(0, 0, 0, 0, static_cast<qulonglong>(previewExcitation().rows()));
+    pages_->setCurrentIndex(pages_->indexOf(plan.inputs ? control_ : live_->parentWidget()));
+    showStatus(tr("Recording %1 …").arg(QString::fromStdString(plan.run)));
+    onProgress(0, 0, 0, 0, static_cast<qulonglong>(std::llround(plan.duration / samplePeriod_)));
     updateButtons();
 }
 
@@ -581,7 +590,7 @@ void SerialPanel::emergencyStop() {
     QMetaObject::invokeMethod(recorder_, &kw::serial::Recorder::emergencyStop,
                               Qt::QueuedConnection);
     const QString run =
-        recording_ ? tr("; run %1 ended incomplete (kept)").arg(run_->text()) : QString();
+        recording_ ? tr("; run %1 ended incomplete (kept)").arg(running_.run.c_str()) : QString();
     showStatus(tr("EMERGENCY STOP %1: SAFE sent — waiting for the rig to answer …").arg(at), true);
     status_->setToolTip(tr("SAFE sent to %1 at %2%3").arg(connectedPath_, at, run));
     emit message(tr("serial: EMERGENCY STOP — SAFE sent to %1%2").arg(connectedPath_, run));
@@ -616,7 +625,7 @@ void SerialPanel::onProgress(qulonglong received, qulonglong dropped, qulonglong
         static_cast<double>(planned - std::min(planned, received)) * samplePeriod_;
     counters_->setFullText(tr("%1: %2 / %3 samples · dropped %4 · duplicates %5 · malformed %6 · "
                           "%7 s elapsed · %8 s left")
-                           .arg(run_->text())
+                           .arg(QString::fromStdString(running_.run))
                            .arg(received)
                            .arg(planned)
                            .arg(dropped)
@@ -649,10 +658,10 @@ void SerialPanel::onRunFinished(const kw::serial::RecordingOutcome& outcome) {
                                         : tr("Run %1 not recorded: %2").arg(run, reason));
     emit message(tr("serial: %1: %2").arg(run, reason));
     // The next run is another excitation (the same seed would repeat this one exactly).
-    if (outcome.complete && seed_->value() < seed_->maximum())
+    if (!running_.inputs && outcome.complete && seed_->value() < seed_->maximum())
         seed_->setValue(seed_->value() + 1);
     if (outcome.runCreated)
-        emit runRecorded(session_->text(), run, outcome.complete);
+        emit runRecorded(QString::fromStdString(running_.session.string()), run, outcome.complete);
     checkTarget(); // the run is in the session now: the next free name
 }
 
@@ -682,6 +691,7 @@ void SerialPanel::updateButtons() {
     start_->setToolTip(blocker_);
     stop_->setEnabled(recording_);
     emergency_->setEnabled(true); // always
+    control_->setPanelState(ready_ && !recording_, recording_);
     for (QWidget* w : std::initializer_list<QWidget*>{session_, run_, duration_, transition_, lo_,
                                                       hi_, seed_, role_})
         w->setEnabled(!recording_);

@@ -42,6 +42,7 @@ class VirtualRigThread;
 
 namespace kw {
 
+class ControlTab;
 class ElidedLabel;
 class LiveRunPlots;
 class ModelOverlay;
@@ -85,7 +86,8 @@ private:
     void buildUi();
     void toggleConnection();
     void connectTo(const QString& path);
-    void startRecording();
+    /// Records `plan`: an excitation (the Excitation page's) or a control run (ControlTab's).
+    void startRecording(const kw::serial::RecordingPlan& plan);
     void stopRecording();
     void dropRecorder();
     void onIdentified();
@@ -125,10 +127,11 @@ private:
     QPushButton* start_ = nullptr;
     QPushButton* stop_ = nullptr;
     QPushButton* emergency_ = nullptr;
-    QTabWidget* pages_ = nullptr;       ///< Rig, Excitation, Live
+    QTabWidget* pages_ = nullptr;       ///< Rig, Excitation, Live, Control
     QCustomPlot* preview_ = nullptr;    ///< the planned excitation (Excitation page)
     LiveRunPlots* live_ = nullptr;      ///< the Live page's plots
     ModelOverlay* overlay_ = nullptr;   ///< the model drawn over the live outputs
+    ControlTab* control_ = nullptr;     ///< the Control page: MPC runs on the rig
     QPushButton* newSession_ = nullptr; ///< offered when the session is not the rig's
     ElidedLabel* blockerLabel_ = nullptr;
     ElidedLabel* counters_ = nullptr;
@@ -143,6 +146,7 @@ private:
     bool recording_ = false;
     bool userDisconnect_ = false;
     QString connectedPath_;
+    kw::serial::RecordingPlan running_; ///< the run being recorded, or the last one
     QString blocker_;
     QStringList sessionRuns_; ///< runs of the session folder, as last read
     int inputs_ = 1;          ///< channels of the identified rig (preview before: 1)

@@ -1,0 +1,100 @@
+#include "gui/serial/ControlPlot.h"
+
+#include "gui/plots/PlotStyle.h"
+#include "gui/serial/LiveRunPlots.h"
+
+#include <QVBoxLayout>
+#include <qcustomplot.h>
+
+#include <algorithm>
+
+namespace kw {
+
+ControlPlot::ControlPlot(QWidget* parent) : QWidget(parent) {
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    plot_ = makeSerialPlot(tr("output"), this);
+    plot_->setObjectName(QStringLiteral("controlPlot"));
+    plot_->setMinimumHeight(120);
+    plot_->setToolTip(tr("Dashed: the reference; solid: the measured output; dotted: the "
+                         "model's prediction over the horizon, from the current sample"));
+    plot_->legend->setVisible(true);
+    plot_->legend->setFont(QFont(font().family(), std::max(6, font().pointSize() - 2)));
+    plot_->legend->setRowSpacing(0);
+    plot_->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
+    layout->addWidget(plot_);
+    // Samples arrive at the rig's rate (faster with a sped-up virtual rig): draw at 10 Hz.
+    replot_.setInterval(100);
+    connect(&replot_, &QTimer::timeout, this, &ControlPlot::replotNow);
+}
+
+void ControlPlot::startRun(const QStringList& names, const QString& unit,
+                           const koopman::Matrix& reference, double ts, koopman::Index samples) {
+    plot_->clearGraphs();
+    reference_.clear();
+    measured_.clear();
+    predicted_.clear();
+    ts_ = ts;
+    end_ = std::max(ts, static_cast<double>(samples) * ts);
+    plot_->yAxis->setLabel(unit.isEmpty() ? tr("output") : unit);
+    for (int j = 0; j < names.size(); ++j) {
+        const QColor colour = seriesColor(j);
+        QCPGraph* r = plot_->addGraph();
+        r->setName(names[j] + tr(" reference"));
+        r->setPen(QPen(colour.lighter(130), 1.2, Qt::DashLine));
+        QVector<double> t, v;
+        for (koopman::Index k = 0; k < samples && reference.rows() > 0; ++k) {
+            t.push_back(static_cast<double>(k) * ts);
+            v.push_back(reference(std::min(k, reference.rows() - 1), j));
+        }
+        r->setData(t, v, true);
+        QCPGraph* m = plot_->addGraph();
+        m->setName(names[j] + tr(" measured"));
+        m->setPen(QPen(colour, 1.6));
+        QCPGraph* p = plot_->addGraph();
+        p->setName(names[j] + tr(" predicted"));
+        p->setPen(QPen(colour.darker(150), 2.2, Qt::DotLine));
+        reference_.push_back(r);
+        measured_.push_back(m);
+        predicted_.push_back(p);
+    }
+    plot_->rescaleAxes();
+    plot_->xAxis->setRange(0.0, end_);
+    plot_->replot();
+    replot_.start();
+}
+
+void ControlPlot::addMeasured(double t, const QVector<double>& outputs) {
+    for (std::size_t j = 0; j < measured_.size() && int(j) < outputs.size(); ++j)
+        measured_[j]->addData(t, outputs[int(j)]);
+    dirty();
+}
+
+void ControlPlot::showPrediction(koopman::Index first, const koopman::Matrix& outputs) {
+    for (std::size_t j = 0; j < predicted_.size() && koopman::Index(j) < outputs.cols(); ++j) {
+        QVector<double> t, v;
+        for (koopman::Index i = 0; i < outputs.rows(); ++i) {
+            t.push_back(static_cast<double>(first + i) * ts_);
+            v.push_back(outputs(i, koopman::Index(j)));
+        }
+        predicted_[j]->setData(t, v, true);
+    }
+    dirty();
+}
+
+void ControlPlot::dirty() {
+    dirty_ = true;
+}
+
+void ControlPlot::replotNow() {
+    if (!dirty_)
+        return;
+    dirty_ = false;
+    // The reference sets the y range; measured and predicted values widen it, never x.
+    plot_->yAxis->rescale(true);
+    plot_->yAxis->scaleRange(1.08, plot_->yAxis->range().center());
+    plot_->xAxis->setRange(0.0, end_);
+    plot_->replot(QCustomPlot::rpQueuedReplot);
+}
+
+} // namespace kw

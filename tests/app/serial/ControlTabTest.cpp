@@ -1,0 +1,289 @@
+// The Serial panel's Control tab (issue 14 item 4), offscreen, against the virtual soft2d rig
+// on a pty at 20× speed: a KLM fitted on a recorded excitation run is chosen, a generated sine
+// reference is run, and then: the run is in the control session's session.json with
+// `recording.kind == "control"`; its `ref_angle` aux is the reference generated here
+// independently (koopman::generateReference with the same request); the tab's NRMSE is the
+// one recomputed from the run file (METHOD.md §10: t ≥ settle, RMSE(y − r) / range(r)); the
+// plot holds the reference, the measured outputs and a prediction over the horizon; a model
+// whose output channel differs is refused naming the channel, and nothing is sent; the
+// emergency stop ends a control run, kept incomplete.
+#include "GuiFixture.h"
+#include "RigHarness.h"
+
+#include "gui/serial/ControlTab.h"
+#include "gui/serial/ModelChooser.h"
+#include "gui/serial/SerialPanel.h"
+#include "koopman/control/ReferenceGenerator.h"
+#include "koopman/data/SessionIo.h"
+#include "koopman/evaluation/SavedModel.h"
+
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QElapsedTimer>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QRegularExpression>
+#include <QSettings>
+#include <QSignalSpy>
+#include <QtTest>
+#include <qcustomplot.h>
+
+#include <fstream>
+
+namespace {
+
+QCPGraph* graphNamed(QCustomPlot* plot, const QString& name) {
+    for (int i = 0; i < plot->graphCount(); ++i)
+        if (plot->graph(i)->name() == name)
+            return plot->graph(i);
+    return nullptr;
+}
+
+void writeJson(const QString& path, const nlohmann::json& j) {
+    std::ofstream out(path.toStdString());
+    out << j.dump(1);
+}
+
+nlohmann::json readJson(const QString& path) {
+    std::ifstream in(path.toStdString());
+    return nlohmann::json::parse(in);
+}
+
+std::size_t count(const std::vector<kwtest::LogEntry>& log, koopman::protocol::MessageKind kind) {
+    std::size_t n = 0;
+    for (const kwtest::LogEntry& e : log)
+        n += e.tag == "rx" && e.message && e.message->kind == kind;
+    return n;
+}
+
+const koopman::Run* runNamed(const koopman::Session& s, const std::string& name) {
+    for (const koopman::Run& r : s.runs)
+        if (r.name == name)
+            return &r;
+    return nullptr;
+}
+
+} // namespace
+
+class ControlTabTest : public QObject {
+    Q_OBJECT
+
+    QTemporaryDir rigDir_;
+    std::unique_ptr<kw::PluginRegistry> plugins_;
+
+private slots:
+    void initTestCase() {
+        QStandardPaths::setTestModeEnabled(true);
+        QCoreApplication::setOrganizationName(QStringLiteral("koopman-workbench-test"));
+        QSettings().clear();
+        qputenv("KOOPMAN_RIG_DIR", rigDir_.path().toLocal8Bit());
+        plugins_ = kwtest::loadPlugins();
+        if (plugins_->entries("model").empty())
+            QSKIP("the model plugins are not built");
+    }
+
+    void runsTheControllerOnTheRig() {
+        QElapsedTimer wall;
+        wall.start();
+        kw::serial::VirtualRigOptions options;
+        options.speed = 20;
+        kwtest::RigHarness rig(options);
+        const QString folder = rig.dir.filePath(QStringLiteral("excitation"));
+        kw::SerialPanel panel;
+        panel.setModelPlugins(plugins_->lookup());
+        panel.resize(440, 900);
+        panel.show();
+        panel.setSessionFolder(folder);
+        panel.findChild<QComboBox*>(QStringLiteral("serialPort"))
+            ->setCurrentText(rig.server->devicePath());
+        QTest::mouseClick(panel.findChild<QPushButton*>(QStringLiteral("serialConnect")),
+                          Qt::LeftButton);
+        QVERIFY(QTest::qWaitFor([&] { return panel.isConnected(); }, 10000));
+        QSignalSpy recorded(&panel, &kw::SerialPanel::runRecorded);
+
+        // An excitation to fit on: 60 s, 600 samples (3 s of wall time).
+        panel.findChild<QDoubleSpinBox*>(QStringLiteral("serialDuration"))->setValue(60.0);
+        auto* excite = panel.findChild<QPushButton*>(QStringLiteral("serialStart"));
+        QTRY_VERIFY_WITH_TIMEOUT(excite->isEnabled(), 5000);
+        QTest::mouseClick(excite, Qt::LeftButton);
+        QTRY_COMPARE_WITH_TIMEOUT(recorded.count(), 1, 20000);
+        const koopman::Session excitation = koopman::loadSessionFolder(folder.toStdString());
+        koopman::FitRequest request;
+        request.config.model = "linear";
+        request.config.basis = "monomial";
+        request.config.delays = 1;
+        request.config.basisParams = {{"degree", 2}};
+        const koopman::FitOutcome fit = koopman::runFit(excitation, request, plugins_->lookup());
+        const nlohmann::json savedJson = koopman::savedModelJson(fit, excitation, "test");
+        const QString modelFile = rig.dir.filePath(QStringLiteral("MODEL.json"));
+        writeJson(modelFile, savedJson);
+
+        // The Control tab: the model, a generated step reference (settle 2 s, 8 s in all).
+        auto* tab = panel.findChild<kw::ControlTab*>();
+        QVERIFY(tab);
+        auto* chooser = tab->findChild<kw::ModelChooser*>();
+        QVERIFY(chooser);
+        chooser->chooseFile(modelFile);
+        auto* shapes = tab->findChild<QComboBox*>(QStringLiteral("controlReference"));
+        shapes->setCurrentIndex(shapes->findText(QStringLiteral("sine (generated)")));
+        QVERIFY(shapes->currentIndex() >= 0);
+        tab->findChild<QDoubleSpinBox*>(QStringLiteral("controlSettle"))->setValue(2.0);
+        tab->findChild<QDoubleSpinBox*>(QStringLiteral("controlDuration"))->setValue(8.0);
+        auto* problem = tab->findChild<QLabel*>(QStringLiteral("controlProblem"));
+        QVERIFY2(tab->problem().isEmpty(), qPrintable(tab->problem()));
+        QVERIFY2(problem->text().startsWith(QStringLiteral("Start runs ctl-01")),
+                 qPrintable(problem->text()));
+        // Not the excitation session (its aux are only the pressures): one made beside it.
+        const QString controlFolder =
+            tab->findChild<QLineEdit*>(QStringLiteral("controlSession"))->text();
+        QCOMPARE(controlFolder, rig.dir.filePath(QStringLiteral("soft2d-virtual-control")));
+
+        auto* start = tab->findChild<QPushButton*>(QStringLiteral("controlStart"));
+        QTRY_VERIFY_WITH_TIMEOUT(start->isEnabled(), 5000);
+        QTest::mouseClick(start, Qt::LeftButton);
+        QTRY_COMPARE_WITH_TIMEOUT(recorded.count(), 2, 20000);
+        QCOMPARE(recorded.at(1).at(0).toString(), controlFolder);
+        QCOMPARE(recorded.at(1).at(1).toString(), QStringLiteral("ctl-01"));
+        QVERIFY(recorded.at(1).at(2).toBool());
+        auto* result = tab->findChild<QLabel*>(QStringLiteral("controlResult"));
+        QTRY_VERIFY_WITH_TIMEOUT(result->text().contains(QStringLiteral("tracking NRMSE")), 5000);
+
+        // session.json: the control entry.
+        const nlohmann::json entry =
+            readJson(controlFolder + QStringLiteral("/session.json")).at("runs").at(0);
+        QCOMPARE(QString::fromStdString(entry.at("name").get<std::string>()),
+                 QStringLiteral("ctl-01"));
+        const nlohmann::json& recording = entry.at("recording");
+        QCOMPARE(QString::fromStdString(recording.at("kind").get<std::string>()),
+                 QStringLiteral("control"));
+        QCOMPARE(recording.at("control").at("horizon").get<int>(), 10);
+        QVERIFY(recording.at("complete").get<bool>());
+
+        // ref_angle is the reference, generated here independently.
+        const koopman::Session session = koopman::loadSessionFolder(controlFolder.toStdString());
+        const koopman::Run* run = runNamed(session, "ctl-01");
+        QVERIFY(run);
+        QCOMPARE(run->t.size(), koopman::Index(80));
+        int refColumn = -1;
+        for (std::size_t c = 0; c < session.aux.size(); ++c)
+            if (session.aux[c].name == "ref_angle")
+                refColumn = int(c);
+        QVERIFY(refColumn >= 0);
+        const koopman::SavedModel saved =
+            koopman::loadSavedModelFile(modelFile.toStdString(), plugins_->lookup());
+        koopman::ReferenceRequest shape;
+        shape.shape = koopman::ReferenceShape::Sine;
+        shape.ts = 0.1;
+        shape.settle = 2.0;
+        shape.duration = 6.0;
+        const koopman::Reference expected =
+            koopman::generateReference(shape, saved.outputs, saved.scaling.outputs()).reference;
+        for (koopman::Index k = 0; k < run->t.size(); ++k) {
+            const double want = expected.at(k)(0);
+            QVERIFY2(std::abs(run->aux(k, refColumn) - want) <= 1e-9 * std::max(1.0, std::abs(want)),
+                     qPrintable(QStringLiteral("k %1: %2 vs %3")
+                                    .arg(k)
+                                    .arg(run->aux(k, refColumn))
+                                    .arg(want)));
+        }
+        // The reference moves: a constant one could not tell a wrong shape from the right one.
+        QVERIFY(expected.values.col(0).maxCoeff() - expected.values.col(0).minCoeff() > 5.0);
+
+        // The NRMSE shown, recomputed from the run file: t ≥ settle, RMSE(y − r) / range(r).
+        double sum = 0.0, lo = 1e300, hi = -1e300;
+        int scored = 0;
+        for (koopman::Index k = 0; k < run->t.size(); ++k) {
+            if (run->t(k) < 2.0 - 1e-9)
+                continue;
+            const double r = run->aux(k, refColumn), e = run->y(k, 0) - r;
+            sum += e * e;
+            lo = std::min(lo, r);
+            hi = std::max(hi, r);
+            ++scored;
+        }
+        const double nrmse = std::sqrt(sum / scored) / (hi - lo);
+        const QRegularExpression re(QStringLiteral("tracking NRMSE ([0-9.e+-]+) \\(t ≥ 2 s, (\\d+) "
+                                                   "samples\\) · solve ms median ([0-9.]+) / max "
+                                                   "([0-9.]+) · late (\\d+) of (\\d+)"));
+        const auto m = re.match(result->text());
+        QVERIFY2(m.hasMatch(), qPrintable(result->text()));
+        QCOMPARE(m.captured(2).toInt(), scored);
+        QVERIFY2(std::abs(m.captured(1).toDouble() - nrmse) <= 1e-3 * nrmse,
+                 qPrintable(QStringLiteral("%1 vs %2").arg(m.captured(1)).arg(nrmse)));
+        QVERIFY(m.captured(3).toDouble() <= m.captured(4).toDouble());
+        QCOMPARE(m.captured(6).toInt(), 80 - 2); // a solve for k = d … K−2: U 2 … U 79
+        qInfo("control_tab: %s (recomputed %.6g)", qPrintable(result->text()), nrmse);
+
+        // The plot: the whole reference, every measured sample, one plan over the horizon.
+        auto* plot = tab->findChild<QCustomPlot*>(QStringLiteral("controlPlot"));
+        QVERIFY(plot);
+        QCPGraph* reference = graphNamed(plot, QStringLiteral("angle reference"));
+        QCPGraph* measured = graphNamed(plot, QStringLiteral("angle measured"));
+        QCPGraph* predicted = graphNamed(plot, QStringLiteral("angle predicted"));
+        QVERIFY(reference && measured && predicted);
+        QCOMPARE(reference->dataCount(), 80);
+        QCOMPARE(measured->dataCount(), 80);
+        for (int k = 0; k < 80; ++k)
+            QVERIFY(std::abs(measured->data()->at(k)->value - run->y(k, 0)) <=
+                    1e-9 * std::max(1.0, std::abs(run->y(k, 0))));
+        QTRY_COMPARE_WITH_TIMEOUT(predicted->dataCount(), 11, 2000); // ŷ_{k+1} … ŷ_{k+1+N_p}
+        const double first = predicted->data()->at(0)->key;
+        QVERIFY2(std::abs(first - 7.9) < 1e-9, qPrintable(QString::number(first))); // k = 78
+        for (int i = 0; i < 11; ++i) {
+            QVERIFY(std::abs(predicted->data()->at(i)->key - first - 0.1 * i) < 1e-9);
+            QVERIFY(std::isfinite(predicted->data()->at(i)->value));
+        }
+
+        // A model fitted on another output channel: refused, the channel named; nothing sent.
+        nlohmann::json renamed = savedJson;
+        bool changed = false;
+        for (const char* key : {"outputs", "output_channels"})
+            if (renamed.contains(key) && renamed[key].is_array() && !renamed[key].empty()) {
+                auto& c = renamed[key][0];
+                if (c.is_object())
+                    c["name"] = "bend";
+                else
+                    c = "bend";
+                changed = true;
+            }
+        QVERIFY(changed);
+        const QString renamedFile = rig.dir.filePath(QStringLiteral("MODEL-bend.json"));
+        writeJson(renamedFile, renamed);
+        chooser->chooseFile(renamedFile);
+        QTRY_VERIFY_WITH_TIMEOUT(panel.findChild<QPushButton*>(QStringLiteral("serialStart"))
+                                     ->isEnabled(), 5000); // the rig is ready again
+        QVERIFY2(tab->problem().contains(QStringLiteral("'bend'")) &&
+                     tab->problem().contains(QStringLiteral("output channel 1")),
+                 qPrintable(tab->problem()));
+        QVERIFY(problem->text().contains(QStringLiteral("'bend'")));
+        QVERIFY(!start->isEnabled());
+        const std::size_t startsBefore = count(rig.log(), koopman::protocol::MessageKind::Start);
+        QTest::mouseClick(start, Qt::LeftButton);
+        QTest::qWait(300);
+        QCOMPARE(count(rig.log(), koopman::protocol::MessageKind::Start), startsBefore);
+        QCOMPARE(startsBefore, std::size_t(2));
+        QCOMPARE(recorded.count(), 2);
+
+        // The emergency stop ends a control run; it is kept, incomplete.
+        chooser->chooseFile(modelFile);
+        tab->findChild<QDoubleSpinBox*>(QStringLiteral("controlDuration"))->setValue(60.0);
+        QTRY_VERIFY_WITH_TIMEOUT(start->isEnabled(), 5000);
+        QTest::mouseClick(start, Qt::LeftButton);
+        // A new run draws new graphs: the old pointers are gone.
+        const auto measuredNow = [plot] {
+            QCPGraph* g = graphNamed(plot, QStringLiteral("angle measured"));
+            return g ? g->dataCount() : 0;
+        };
+        QTRY_VERIFY_WITH_TIMEOUT(measuredNow() > 20, 5000);
+        panel.emergencyStop();
+        QTRY_COMPARE_WITH_TIMEOUT(recorded.count(), 3, 10000);
+        QVERIFY(!recorded.at(2).at(2).toBool());
+        QCOMPARE(recorded.at(2).at(1).toString(), QStringLiteral("ctl-02"));
+        QTRY_VERIFY_WITH_TIMEOUT(result->text().contains(QStringLiteral("incomplete")), 5000);
+        qInfo("control_tab: wall %.1f s", wall.elapsed() / 1000.0);
+    }
+};
+
+QTEST_MAIN(ControlTabTest)
+#include "ControlTabTest.moc"

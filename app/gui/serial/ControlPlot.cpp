@@ -15,7 +15,7 @@ ControlPlot::ControlPlot(QWidget* parent) : QWidget(parent) {
     layout->setContentsMargins(0, 0, 0, 0);
     plot_ = makeSerialPlot(tr("output"), this);
     plot_->setObjectName(QStringLiteral("controlPlot"));
-    plot_->setMinimumHeight(120);
+    plot_->setMinimumHeight(80);
     plot_->setToolTip(tr("Dashed: the reference; solid: the measured output; dotted: the "
                          "model's prediction over the horizon, from the current sample"));
     plot_->legend->setVisible(true);

@@ -1,5 +1,6 @@
 #include "gui/serial/ControlTab.h"
 
+#include "gui/panels/ElidedLabel.h"
 #include "gui/serial/ControlPlot.h"
 #include "gui/serial/ModelChooser.h"
 #include "gui/serial/RecordingFolder.h"
@@ -20,7 +21,9 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
+#include <QVBoxLayout>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QStandardPaths>
 
 #include <cmath>
@@ -92,7 +95,19 @@ ControlTab::ControlTab(QWidget* parent) : QWidget(parent) {
 ControlTab::~ControlTab() = default;
 
 void ControlTab::buildUi() {
-    auto* grid = new QGridLayout(this);
+    // The setup scrolls in its own area so that the buttons, the result and the plot stay on
+    // screen in a laptop's dock (1366×768: about 280 px of page height).
+    auto* page = new QVBoxLayout(this);
+    page->setContentsMargins(0, 0, 0, 0);
+    page->setSpacing(2);
+    auto* setupArea = new QScrollArea(this);
+    setupArea->setObjectName(QStringLiteral("controlSetup"));
+    setupArea->setWidgetResizable(true);
+    setupArea->setFrameShape(QFrame::NoFrame);
+    setupArea->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    setupArea->setMinimumHeight(60);
+    auto* setup = new QWidget(setupArea);
+    auto* grid = new QGridLayout(setup);
     grid->setContentsMargins(2, 4, 2, 2);
     grid->setVerticalSpacing(2);
     chooser_ = new ModelChooser(this);
@@ -138,13 +153,13 @@ void ControlTab::buildUi() {
         return s;
     };
     // ControlWeights' defaults (METHOD.md §10): Q = I, R = 0.01 I, S = I.
-    q_ = spin("controlQ", 0.0, 1e6, 1.0, 4, QString(), tr("Output weight q: Q = q·I"));
-    r_ = spin("controlR", 0.0, 1e6, 0.01, 4, QString(), tr("Input weight r: R = r·I"));
-    s_ = spin("controlS", 0.0, 1e6, 1.0, 4, QString(), tr("Input-rate weight s: S = s·I"));
-    settle_ = spin("controlSettle", 0.0, 1e6, 10.0, 1, tr(" s"),
+    q_ = spin("controlQ", 0.0, 1e4, 1.0, 3, QString(), tr("Output weight q: Q = q·I"));
+    r_ = spin("controlR", 0.0, 1e4, 0.01, 3, QString(), tr("Input weight r: R = r·I"));
+    s_ = spin("controlS", 0.0, 1e4, 1.0, 3, QString(), tr("Input-rate weight s: S = s·I"));
+    settle_ = spin("controlSettle", 0.0, 1e4, 10.0, 1, tr(" s"),
                    tr("Tracking is scored from t ≥ settle; a generated reference holds its "
                       "first value this long"));
-    duration_ = spin("controlDuration", 0.0, 1e6, 0.0, 1, tr(" s"),
+    duration_ = spin("controlDuration", 0.0, 1e5, 0.0, 1, tr(" s"),
                      tr("Length of the run (0: the reference's; past its end its last value "
                         "is held)"));
     duration_->setSpecialValueText(tr("reference's"));
@@ -178,6 +193,10 @@ void ControlTab::buildUi() {
     field(5, 1, tr("Run"), run_);
     grid->addWidget(new QLabel(tr("Session"), this), 6, 0);
     grid->addWidget(session_, 6, 1, 1, 3);
+    grid->setColumnStretch(1, 1);
+    grid->setColumnStretch(3, 1);
+    setupArea->setWidget(setup);
+    page->addWidget(setupArea, 2);
 
     start_ = new QPushButton(tr("Start control"), this);
     start_->setObjectName(QStringLiteral("controlStart"));
@@ -187,23 +206,17 @@ void ControlTab::buildUi() {
     auto* buttons = new QHBoxLayout;
     buttons->addWidget(start_, 1);
     buttons->addWidget(stop_, 1);
-    grid->addLayout(buttons, 7, 0, 1, 4);
-    problemLabel_ = new QLabel(this);
+    buttons->setContentsMargins(2, 0, 2, 0);
+    page->addLayout(buttons);
+    problemLabel_ = new ElidedLabel(2, this);
     problemLabel_->setObjectName(QStringLiteral("controlProblem"));
-    problemLabel_->setWordWrap(true);
-    problemLabel_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
-    result_ = new QLabel(tr("No control run yet."), this);
+    result_ = new ElidedLabel(2, this);
     result_->setObjectName(QStringLiteral("controlResult"));
-    result_->setWordWrap(true);
-    result_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
-    result_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    grid->addWidget(problemLabel_, 8, 0, 1, 4);
-    grid->addWidget(result_, 9, 0, 1, 4);
+    result_->setFullText(tr("No control run yet."));
+    page->addWidget(problemLabel_);
+    page->addWidget(result_);
     plot_ = new ControlPlot(this);
-    grid->addWidget(plot_, 10, 0, 1, 4);
-    grid->setRowStretch(10, 1);
-    grid->setColumnStretch(1, 1);
-    grid->setColumnStretch(3, 1);
+    page->addWidget(plot_, 3);
 
     connect(chooser_, &ModelChooser::modelChanged, this, &ControlTab::loadModel);
     connect(chooser_, &ModelChooser::horizonChanged, this, &ControlTab::check);
@@ -389,8 +402,7 @@ QString ControlTab::proposeFolder(const QString& open) const {
 
 void ControlTab::showProblem(const QString& text) {
     problem_ = text;
-    problemLabel_->setText(text);
-    problemLabel_->setToolTip(text);
+    problemLabel_->setFullText(text);
     problemLabel_->setStyleSheet(QStringLiteral("QLabel { color: #b00020; }"));
 }
 
@@ -444,7 +456,7 @@ void ControlTab::check() {
     showProblem(why);
     if (why.isEmpty()) {
         problemLabel_->setStyleSheet(QString());
-        problemLabel_->setText(tr("Start runs %1 on %2: %3 samples (%4 s) into %5.")
+        problemLabel_->setFullText(tr("Start runs %1 on %2: %3 samples (%4 s) into %5.")
                                    .arg(run_->text(), QString::fromStdString(rig_.identity.name))
                                    .arg(std::lround(runSeconds() / samplePeriod()))
                                    .arg(runSeconds())
@@ -497,12 +509,12 @@ void ControlTab::start() {
     plot_->startRun(
         names, rig_.outputs.empty() ? QString() : QString::fromStdString(rig_.outputs.front().unit),
         reference_.values, ts, std::lround(plan.duration / ts));
-    result_->setText(tr("Running %1 …").arg(run_->text()));
+    result_->setFullText(tr("Running %1 …").arg(run_->text()));
     mine_ = true;
     emit startRequested(plan); // the panel starts it now, or does not (then it is not ready)
     if (!panelRecording_) {
         mine_ = false;
-        result_->setText(tr("The rig is not ready for a run."));
+        result_->setFullText(tr("The rig is not ready for a run."));
     }
     setPanelState(canStart_, panelRecording_);
 }
@@ -519,7 +531,7 @@ void ControlTab::onRunFinished(const kw::serial::RecordingOutcome& outcome) {
     plot_->replotNow();
     const QString run = QString::fromStdString(outcome.run);
     if (!outcome.runCreated) { // refused before START: MpcInputPolicy::begin's reason
-        result_->setText(tr("%1 not run: %2").arg(run, QString::fromStdString(outcome.reason)));
+        result_->setFullText(tr("%1 not run: %2").arg(run, QString::fromStdString(outcome.reason)));
         emit message(
             tr("control: %1 not run: %2").arg(run, QString::fromStdString(outcome.reason)));
         check();
@@ -542,8 +554,7 @@ void ControlTab::onRunFinished(const kw::serial::RecordingOutcome& outcome) {
             .arg(outcome.complete
                      ? QString()
                      : tr(" · incomplete: %1").arg(QString::fromStdString(outcome.reason)));
-    result_->setText(text);
-    result_->setToolTip(QString::fromStdString(outcome.runFile.string()));
+    result_->setFullText(text);
     emit message(tr("control: %1").arg(text));
     check(); // the run is in the session: the next free name
 }

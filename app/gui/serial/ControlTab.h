@@ -36,6 +36,7 @@ class MpcInputPolicy;
 namespace kw {
 
 class ControlPlot;
+class ElidedLabel;
 class ModelChooser;
 
 class ControlTab : public QWidget {
@@ -105,8 +106,8 @@ private:
     QLineEdit* run_ = nullptr;
     QPushButton* start_ = nullptr;
     QPushButton* stop_ = nullptr;
-    QLabel* problemLabel_ = nullptr;
-    QLabel* result_ = nullptr;
+    ElidedLabel* problemLabel_ = nullptr; ///< why Start is not offered, or what it will do
+    ElidedLabel* result_ = nullptr;       ///< the last run's tracking NRMSE and solve times
     ControlPlot* plot_ = nullptr;
 
     koopman::PluginLookup plugins_;

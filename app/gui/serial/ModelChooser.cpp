@@ -14,6 +14,7 @@ namespace kw {
 const QString ModelChooser::kFitted = QStringLiteral("\u0001fitted");
 
 ModelChooser::ModelChooser(QWidget* parent) : QWidget(parent) {
+    setObjectName(QStringLiteral("overlayChooser")); // configure() renames it for other uses
     auto* grid = new QGridLayout(this);
     grid->setContentsMargins(0, 0, 0, 0);
     grid->setVerticalSpacing(1);
@@ -114,6 +115,7 @@ int ModelChooser::horizon() const {
 
 void ModelChooser::configure(const QString& prefix, const QString& modelTip,
                              const QString& horizonPrefix, const QString& horizonTip) {
+    setObjectName(prefix + QStringLiteral("Chooser"));
     model_->setObjectName(prefix + QStringLiteral("Model"));
     model_->setToolTip(modelTip);
     open_->setObjectName(prefix + QStringLiteral("Open"));

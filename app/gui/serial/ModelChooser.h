@@ -33,7 +33,8 @@ public:
     [[nodiscard]] QString modelFile() const;
     [[nodiscard]] int horizon() const;
     /// For another use than the overlay (the Control tab: the horizon is N_p): object names
-    /// `<prefix>Model`, `<prefix>Open`, `<prefix>Horizon`, `<prefix>Problem` and the tooltips.
+    /// `<prefix>Chooser` (the overlay's is `overlayChooser`), `<prefix>Model`, `<prefix>Open`,
+    /// `<prefix>Horizon`, `<prefix>Problem`, and the tooltips.
     void configure(const QString& prefix, const QString& modelTip, const QString& horizonPrefix,
                    const QString& horizonTip);
     /// Why the chosen model is not drawn (empty: it is, or none is chosen).

@@ -260,7 +260,7 @@ void SerialPanel::buildUi() {
     liveLayout->addWidget(live_, 1);
     pages_->addTab(livePage, tr("Live"));
     overlay_ = new ModelOverlay(chooser, live_, scores, this);
-    pages_->addTab(control_ = new ControlTab(pages_), tr("Control"));
+    pages_->insertTab(pages_->indexOf(livePage), control_ = new ControlTab(pages_), tr("Control"));
 
     // Esc reaches the emergency stop from anywhere in the window.
     auto* esc = new QShortcut(QKeySequence(Qt::Key_Escape), this);

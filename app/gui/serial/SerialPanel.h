@@ -127,7 +127,7 @@ private:
     QPushButton* start_ = nullptr;
     QPushButton* stop_ = nullptr;
     QPushButton* emergency_ = nullptr;
-    QTabWidget* pages_ = nullptr;       ///< Rig, Excitation, Live, Control
+    QTabWidget* pages_ = nullptr;       ///< Rig, Excitation, Control, Live
     QCustomPlot* preview_ = nullptr;    ///< the planned excitation (Excitation page)
     LiveRunPlots* live_ = nullptr;      ///< the Live page's plots
     ModelOverlay* overlay_ = nullptr;   ///< the model drawn over the live outputs

@@ -18,14 +18,17 @@
 #include "koopman/evaluation/SavedModel.h"
 
 #include <QComboBox>
+#include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
 #include <QRegularExpression>
+#include <QScrollArea>
 #include <QSettings>
 #include <QSignalSpy>
+#include <QTabWidget>
 #include <QtTest>
 #include <qcustomplot.h>
 
@@ -282,6 +285,47 @@ private slots:
         QCOMPARE(recorded.at(2).at(1).toString(), QStringLiteral("ctl-02"));
         QTRY_VERIFY_WITH_TIMEOUT(result->text().contains(QStringLiteral("incomplete")), 5000);
         qInfo("control_tab: wall %.1f s", wall.elapsed() / 1000.0);
+    }
+
+    void usableInALaptopDock() {
+        // At 1366×768 the Serial dock's page area is about 280 px high: the Control page's
+        // buttons, result and plot must be on screen without scrolling the dock (its setup
+        // scrolls in its own area).
+        kw::PluginRegistry registry;
+        kw::MainWindow window(registry);
+        window.resize(1366, 768);
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        auto* dock = window.findChild<QDockWidget*>(QStringLiteral("serialDock"));
+        QVERIFY(dock);
+        dock->show();
+        dock->raise();
+        auto* scroll = qobject_cast<QScrollArea*>(dock->widget());
+        QVERIFY(scroll);
+        auto* pages = window.findChild<QTabWidget*>(QStringLiteral("serialPages"));
+        auto* tab = window.findChild<kw::ControlTab*>();
+        QVERIFY(pages && tab);
+        pages->setCurrentWidget(tab);
+        QTest::qWait(50);
+        const QRect viewport = scroll->viewport()->rect();
+        const auto onScreen = [&](QWidget* w) {
+            const QRect at(w->mapTo(scroll->viewport(), QPoint(0, 0)), w->size());
+            return w->isVisible() && viewport.contains(at);
+        };
+        auto* plot = tab->findChild<QCustomPlot*>(QStringLiteral("controlPlot"));
+        QVERIFY2(onScreen(plot) && plot->height() >= 70,
+                 qPrintable(QStringLiteral("plot %1 px high").arg(plot->height())));
+        for (const char* name : {"controlStart", "controlStop"}) {
+            auto* b = tab->findChild<QPushButton*>(QLatin1String(name));
+            QVERIFY2(onScreen(b) && b->width() >= b->minimumSizeHint().width(), name);
+        }
+        for (const char* name : {"controlProblem", "controlResult"})
+            QVERIFY2(onScreen(tab->findChild<QLabel*>(QLatin1String(name))), name);
+        auto* setup = tab->findChild<QScrollArea*>(QStringLiteral("controlSetup"));
+        QVERIFY2(onScreen(setup) && setup->height() >= 60,
+                 qPrintable(QString::number(setup->height())));
+        qInfo("control_tab: at 1366x768 the dock is %d px wide, the setup %d px high, the plot %d "
+              "px high", viewport.width(), setup->height(), plot->height());
     }
 };
 

@@ -97,7 +97,7 @@ private slots:
         writeJson(modelFile, savedJson);
 
         // Chosen, it fits the rig: no problem shown.
-        auto* chooser = panel.findChild<kw::ModelChooser*>();
+        auto* chooser = panel.findChild<kw::ModelChooser*>(QStringLiteral("overlayChooser"));
         QVERIFY(chooser);
         chooser->chooseFile(modelFile);
         auto* problem = panel.findChild<QLabel*>(QStringLiteral("overlayProblem"));
@@ -249,7 +249,7 @@ private slots:
         QVERIFY(combo);
         const QString label = QStringLiteral("Selected fit: linear monomial ρ=2 d=1");
         QTRY_VERIFY_WITH_TIMEOUT(combo->findText(label) >= 0, 2000);
-        auto* chooser = window.findChild<kw::ModelChooser*>();
+        auto* chooser = window.findChild<kw::ModelChooser*>(QStringLiteral("overlayChooser"));
         chooser->chooseFitted();
         auto* problem = window.findChild<QLabel*>(QStringLiteral("overlayProblem"));
         QVERIFY2(problem->text().isEmpty(), qPrintable(problem->text()));

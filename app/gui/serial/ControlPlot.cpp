@@ -15,13 +15,23 @@ ControlPlot::ControlPlot(QWidget* parent) : QWidget(parent) {
     layout->setContentsMargins(0, 0, 0, 0);
     plot_ = makeSerialPlot(tr("output"), this);
     plot_->setObjectName(QStringLiteral("controlPlot"));
-    plot_->setMinimumHeight(80);
+    plot_->setMinimumHeight(70);
     plot_->setToolTip(tr("Dashed: the reference; solid: the measured output; dotted: the "
                          "model's prediction over the horizon, from the current sample"));
+    // The legend in a row of its own above the axes: inside them it would hide the data of a
+    // plot 70 px high.
     plot_->legend->setVisible(true);
     plot_->legend->setFont(QFont(font().family(), std::max(6, font().pointSize() - 2)));
+    plot_->legend->setFillOrder(QCPLegend::foColumnsFirst);
+    plot_->legend->setWrap(3);
     plot_->legend->setRowSpacing(0);
-    plot_->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
+    plot_->legend->setColumnSpacing(6);
+    plot_->legend->setMargins(QMargins(2, 0, 2, 0));
+    plot_->legend->setBorderPen(Qt::NoPen);
+    plot_->plotLayout()->insertRow(0);
+    plot_->plotLayout()->addElement(0, 0, plot_->legend);
+    plot_->plotLayout()->setRowStretchFactor(0, 0.001);
+    plot_->plotLayout()->setRowSpacing(0);
     layout->addWidget(plot_);
     // Samples arrive at the rig's rate (faster with a sped-up virtual rig): draw at 10 Hz.
     replot_.setInterval(100);
@@ -36,11 +46,14 @@ void ControlPlot::startRun(const QStringList& names, const QString& unit,
     predicted_.clear();
     ts_ = ts;
     end_ = std::max(ts, static_cast<double>(samples) * ts);
-    plot_->yAxis->setLabel(unit.isEmpty() ? tr("output") : unit);
+    plot_->yAxis->setLabel(names.size() == 1 ? QStringLiteral("%1 (%2)").arg(names[0], unit)
+                                             : unit.isEmpty() ? tr("output") : unit);
     for (int j = 0; j < names.size(); ++j) {
         const QColor colour = seriesColor(j);
+        // One output: the axis says which; several: each graph names its output.
+        const QString prefix = names.size() == 1 ? QString() : names[j] + QLatin1Char(' ');
         QCPGraph* r = plot_->addGraph();
-        r->setName(names[j] + tr(" reference"));
+        r->setName(prefix + tr("reference"));
         r->setPen(QPen(colour.lighter(130), 1.2, Qt::DashLine));
         QVector<double> t, v;
         for (koopman::Index k = 0; k < samples && reference.rows() > 0; ++k) {
@@ -49,10 +62,10 @@ void ControlPlot::startRun(const QStringList& names, const QString& unit,
         }
         r->setData(t, v, true);
         QCPGraph* m = plot_->addGraph();
-        m->setName(names[j] + tr(" measured"));
+        m->setName(prefix + tr("measured"));
         m->setPen(QPen(colour, 1.6));
         QCPGraph* p = plot_->addGraph();
-        p->setName(names[j] + tr(" predicted"));
+        p->setName(prefix + tr("predicted"));
         p->setPen(QPen(colour.darker(150), 2.2, Qt::DotLine));
         reference_.push_back(r);
         measured_.push_back(m);

@@ -11,6 +11,7 @@
 #include "koopman/data/RecordingStore.h"
 #include "serial/MpcInputPolicy.h"
 
+#include <QAbstractSpinBox>
 #include <QComboBox>
 #include <QCoreApplication>
 #include <QDir>
@@ -105,7 +106,7 @@ void ControlTab::buildUi() {
     setupArea->setWidgetResizable(true);
     setupArea->setFrameShape(QFrame::NoFrame);
     setupArea->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-    setupArea->setMinimumHeight(60);
+    setupArea->setMinimumHeight(56);
     auto* setup = new QWidget(setupArea);
     auto* grid = new QGridLayout(setup);
     grid->setContentsMargins(2, 4, 2, 2);
@@ -197,6 +198,18 @@ void ControlTab::buildUi() {
     grid->setColumnStretch(3, 1);
     setupArea->setWidget(setup);
     page->addWidget(setupArea, 2);
+    setupArea_ = setupArea;
+    // The wheel scrolls the setup; it changes a field only once the field has the focus (a
+    // weight silently turned to 0 by scrolling past it would make another controller).
+    QList<QWidget*> wheeled;
+    for (QWidget* w : setup->findChildren<QAbstractSpinBox*>())
+        wheeled << w;
+    for (QWidget* w : setup->findChildren<QComboBox*>())
+        wheeled << w;
+    for (QWidget* w : wheeled) {
+        w->setFocusPolicy(Qt::StrongFocus); // not focused by the wheel
+        w->installEventFilter(this);
+    }
 
     start_ = new QPushButton(tr("Start control"), this);
     start_->setObjectName(QStringLiteral("controlStart"));
@@ -208,7 +221,7 @@ void ControlTab::buildUi() {
     buttons->addWidget(stop_, 1);
     buttons->setContentsMargins(2, 0, 2, 0);
     page->addLayout(buttons);
-    problemLabel_ = new ElidedLabel(2, this);
+    problemLabel_ = new ElidedLabel(1, this); // the whole reason in its tooltip
     problemLabel_->setObjectName(QStringLiteral("controlProblem"));
     result_ = new ElidedLabel(2, this);
     result_->setObjectName(QStringLiteral("controlResult"));
@@ -228,6 +241,17 @@ void ControlTab::buildUi() {
         connect(e, &QLineEdit::textEdited, this, &ControlTab::check);
     connect(start_, &QPushButton::clicked, this, &ControlTab::start);
     connect(stop_, &QPushButton::clicked, this, &ControlTab::stopRequested);
+}
+
+bool ControlTab::eventFilter(QObject* watched, QEvent* event) {
+    if (event->type() == QEvent::Wheel) {
+        auto* w = qobject_cast<QWidget*>(watched);
+        if (w && !w->hasFocus()) {
+            QCoreApplication::sendEvent(setupArea_->viewport(), event);
+            return true;
+        }
+    }
+    return QWidget::eventFilter(watched, event);
 }
 
 void ControlTab::setPlugins(koopman::PluginLookup plugins) {
@@ -434,6 +458,9 @@ void ControlTab::check() {
             why = tr("Refused for this rig: %1").arg(what(e));
         }
     }
+    // Also under the model row, wrapped: the line above the plot has room for one line only.
+    chooser_->setProblem(modelProblem_.isEmpty() && why.startsWith(tr("Refused")) ? why
+                                                                                 : modelProblem_);
     if (why.isEmpty() && std::lround(runSeconds() / samplePeriod()) <= 1)
         why = tr("Duration: the run needs more than one sample.");
     const QString folder = session_->text().trimmed();
@@ -510,6 +537,9 @@ void ControlTab::start() {
         names, rig_.outputs.empty() ? QString() : QString::fromStdString(rig_.outputs.front().unit),
         reference_.values, ts, std::lround(plan.duration / ts));
     result_->setFullText(tr("Running %1 …").arg(run_->text()));
+    problemLabel_->setStyleSheet(QString());
+    problemLabel_->setFullText(tr("%1 runs on %2: Stop (or the emergency stop) ends it, kept.")
+                                   .arg(run_->text(), rigPath_));
     mine_ = true;
     emit startRequested(plan); // the panel starts it now, or does not (then it is not ready)
     if (!panelRecording_) {

@@ -28,6 +28,7 @@ class QDoubleSpinBox;
 class QLabel;
 class QLineEdit;
 class QPushButton;
+class QScrollArea;
 
 namespace kw::serial {
 class MpcInputPolicy;
@@ -65,6 +66,9 @@ public:
     [[nodiscard]] QString problem() const { return problem_; }
     /// The reference the next run (or the one running) follows, in the outputs' units.
     [[nodiscard]] const koopman::Reference& reference() const { return reference_; }
+
+protected:
+    bool eventFilter(QObject* watched, QEvent* event) override;
 
 signals:
     /// Start was pressed and everything fits: the panel records `plan`.
@@ -109,6 +113,7 @@ private:
     ElidedLabel* problemLabel_ = nullptr; ///< why Start is not offered, or what it will do
     ElidedLabel* result_ = nullptr;       ///< the last run's tracking NRMSE and solve times
     ControlPlot* plot_ = nullptr;
+    QScrollArea* setupArea_ = nullptr;
 
     koopman::PluginLookup plugins_;
     bool havePlugins_ = false;

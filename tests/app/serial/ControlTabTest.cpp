@@ -29,6 +29,7 @@
 #include <QSettings>
 #include <QSignalSpy>
 #include <QTabWidget>
+#include <QWheelEvent>
 #include <QtTest>
 #include <qcustomplot.h>
 
@@ -221,9 +222,9 @@ private slots:
         // The plot: the whole reference, every measured sample, one plan over the horizon.
         auto* plot = tab->findChild<QCustomPlot*>(QStringLiteral("controlPlot"));
         QVERIFY(plot);
-        QCPGraph* reference = graphNamed(plot, QStringLiteral("angle reference"));
-        QCPGraph* measured = graphNamed(plot, QStringLiteral("angle measured"));
-        QCPGraph* predicted = graphNamed(plot, QStringLiteral("angle predicted"));
+        QCPGraph* reference = graphNamed(plot, QStringLiteral("reference"));
+        QCPGraph* measured = graphNamed(plot, QStringLiteral("measured"));
+        QCPGraph* predicted = graphNamed(plot, QStringLiteral("predicted"));
         QVERIFY(reference && measured && predicted);
         QCOMPARE(reference->dataCount(), 80);
         QCOMPARE(measured->dataCount(), 80);
@@ -275,7 +276,7 @@ private slots:
         QTest::mouseClick(start, Qt::LeftButton);
         // A new run draws new graphs: the old pointers are gone.
         const auto measuredNow = [plot] {
-            QCPGraph* g = graphNamed(plot, QStringLiteral("angle measured"));
+            QCPGraph* g = graphNamed(plot, QStringLiteral("measured"));
             return g ? g->dataCount() : 0;
         };
         QTRY_VERIFY_WITH_TIMEOUT(measuredNow() > 20, 5000);
@@ -324,6 +325,13 @@ private slots:
         auto* setup = tab->findChild<QScrollArea*>(QStringLiteral("controlSetup"));
         QVERIFY2(onScreen(setup) && setup->height() >= 60,
                  qPrintable(QString::number(setup->height())));
+        // Scrolling the setup with the wheel over a weight does not change it (unfocused).
+        auto* q = tab->findChild<QDoubleSpinBox*>(QStringLiteral("controlQ"));
+        QVERIFY(q && !q->hasFocus());
+        QWheelEvent wheel(QPointF(5, 5), q->mapToGlobal(QPointF(5, 5)), QPoint(), QPoint(0, -120),
+                          Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+        QApplication::sendEvent(q, &wheel);
+        QCOMPARE(q->value(), 1.0);
         qInfo("control_tab: at 1366x768 the dock is %d px wide, the setup %d px high, the plot %d "
               "px high", viewport.width(), setup->height(), plot->height());
     }

@@ -66,7 +66,8 @@ void ControlPlot::startRun(const QStringList& names, const QString& unit,
         m->setPen(QPen(colour, 1.6));
         QCPGraph* p = plot_->addGraph();
         p->setName(prefix + tr("predicted"));
-        p->setPen(QPen(colour.darker(150), 2.2, Qt::DotLine));
+        // Another series colour: it lies on the reference when the model tracks well.
+        p->setPen(QPen(seriesColor(j + int(names.size())), 2.4, Qt::DotLine));
         reference_.push_back(r);
         measured_.push_back(m);
         predicted_.push_back(p);

@@ -66,9 +66,10 @@ std::vector<double> boundList(const QString& field, const QString& text, std::si
     std::vector<double> values;
     for (const QString& part : trimmed.split(QLatin1Char(','))) {
         const QString v = part.trimmed();
-        bool ok = v == QLatin1String("-");
-        const double x = ok ? none : v.toDouble(&ok);
-        if (!ok || !std::isfinite(x))
+        const bool dash = v == QLatin1String("-");
+        bool ok = dash;
+        const double x = dash ? none : v.toDouble(&ok);
+        if (!ok || (!dash && !std::isfinite(x)))
             throw koopman::InputError(
                 QObject::tr("%1: '%2' is not a number or -").arg(field, v).toStdString());
         values.push_back(x);
@@ -446,14 +447,21 @@ void ControlTab::check() {
             why = tr("Reference: %1").arg(what(e));
         }
     }
+    koopman::ControlWeights w;
+    if (why.isEmpty()) {
+        try {
+            w = weights();
+        } catch (const std::exception& e) {
+            why = what(e); // names the field (y-min, y-max) or the weights
+        }
+    }
     if (why.isEmpty() && !haveRig_)
         why = tr("Connect a rig (Rig page) to run the controller on it.");
     if (why.isEmpty()) {
         try {
             // What MpcInputPolicy::begin checks once the run starts, here before Start.
             (void)koopman::mpcSettingsFor(*model_, rig_.identity.name, rig_.identity.samplePeriod,
-                                          rigChannels(rig_.inputs), rigChannels(rig_.outputs),
-                                          weights());
+                                          rigChannels(rig_.inputs), rigChannels(rig_.outputs), w);
         } catch (const std::exception& e) {
             why = tr("Refused for this rig: %1").arg(what(e));
         }

@@ -6,7 +6,7 @@
 // one recomputed from the run file (METHOD.md §10: t ≥ settle, RMSE(y − r) / range(r)); the
 // plot holds the reference, the measured outputs and a prediction over the horizon; a model
 // whose output channel differs is refused naming the channel, and nothing is sent; the
-// emergency stop ends a control run, kept incomplete.
+// emergency stop ends a control run, kept incomplete; the tab's Stop ends one, kept complete.
 #include "GuiFixture.h"
 #include "RigHarness.h"
 
@@ -269,8 +269,21 @@ private slots:
         QCOMPARE(startsBefore, std::size_t(2));
         QCOMPARE(recorded.count(), 2);
 
-        // The emergency stop ends a control run; it is kept, incomplete.
+        // An output bound that is not a number is named before anything is sent.
         chooser->chooseFile(modelFile);
+        auto* yMax = tab->findChild<QLineEdit*>(QStringLiteral("controlYMax"));
+        QTest::keyClicks(yMax, QStringLiteral("6O"));
+        QVERIFY2(tab->problem().contains(QStringLiteral("y-max: '6O'")),
+                 qPrintable(tab->problem()));
+        QVERIFY(!start->isEnabled());
+        yMax->clear();
+        QTest::keyClicks(yMax, QStringLiteral("-")); // "-": no bound on that output
+        QVERIFY2(tab->problem().isEmpty(), qPrintable(tab->problem()));
+        yMax->clear();
+        QTest::keyClicks(yMax, QStringLiteral(" "));
+        QVERIFY2(tab->problem().isEmpty(), qPrintable(tab->problem()));
+
+        // The emergency stop ends a control run; it is kept, incomplete.
         tab->findChild<QDoubleSpinBox*>(QStringLiteral("controlDuration"))->setValue(60.0);
         QTRY_VERIFY_WITH_TIMEOUT(start->isEnabled(), 5000);
         QTest::mouseClick(start, Qt::LeftButton);
@@ -285,6 +298,24 @@ private slots:
         QVERIFY(!recorded.at(2).at(2).toBool());
         QCOMPARE(recorded.at(2).at(1).toString(), QStringLiteral("ctl-02"));
         QTRY_VERIFY_WITH_TIMEOUT(result->text().contains(QStringLiteral("incomplete")), 5000);
+
+        // The tab's Stop ends a control run as the recorder's stop does: kept, complete.
+        auto* stop = tab->findChild<QPushButton*>(QStringLiteral("controlStop"));
+        QTRY_VERIFY_WITH_TIMEOUT(start->isEnabled(), 5000);
+        QVERIFY(!stop->isEnabled());
+        QTest::mouseClick(start, Qt::LeftButton);
+        QTRY_VERIFY_WITH_TIMEOUT(measuredNow() > 20, 5000);
+        QVERIFY(stop->isEnabled());
+        QTest::mouseClick(stop, Qt::LeftButton);
+        QTRY_COMPARE_WITH_TIMEOUT(recorded.count(), 4, 10000);
+        QCOMPARE(recorded.at(3).at(1).toString(), QStringLiteral("ctl-03"));
+        QVERIFY(recorded.at(3).at(2).toBool());
+        QTRY_VERIFY_WITH_TIMEOUT(result->text().startsWith(QStringLiteral("ctl-03: tracking")),
+                                 5000);
+        QVERIFY(!result->text().contains(QStringLiteral("incomplete")));
+        const koopman::Session stopped = koopman::loadSessionFolder(controlFolder.toStdString());
+        const koopman::Run* short3 = runNamed(stopped, "ctl-03");
+        QVERIFY(short3 && short3->t.size() > 20 && short3->t.size() < 600);
         qInfo("control_tab: wall %.1f s", wall.elapsed() / 1000.0);
     }
 

@@ -22,7 +22,7 @@ if(TARGET koopman_gui)
     # The Control tab: a KLM fitted on a recorded run controls the rig, scored and drawn.
     kw_add_test(test_control_tab SOURCES ControlTabTest.cpp RigHarness.h
                 LIBS koopman_gui koopman_serial LABELS gui serial control TIMEOUT 120)
-    add_dependencies(test_control_tab kw_basis_monomial kw_model_linear)
+    add_dependencies(test_control_tab kw_basis_monomial kw_model_linear kw_model_nonlinear)
 endif()
 # koopman-cli control --port against koopman-cli rig --pty at real time (about 6 s of rig time).
 kw_add_test(test_control_port_cli SOURCES ControlPortCliTest.cpp LIBS koopman_serial

@@ -5,8 +5,9 @@
 // independently (koopman::generateReference with the same request); the tab's NRMSE is the
 // one recomputed from the run file (METHOD.md §10: t ≥ settle, RMSE(y − r) / range(r)); the
 // plot holds the reference, the measured outputs and a prediction over the horizon; a model
-// whose output channel differs is refused naming the channel, and nothing is sent; the
-// emergency stop ends a control run, kept incomplete; the tab's Stop ends one, kept complete.
+// whose output channel differs is refused naming the channel, and nothing is sent, and so is
+// a KNM; the emergency stop ends a control run, kept incomplete; the tab's Stop ends one, kept
+// complete.
 #include "GuiFixture.h"
 #include "RigHarness.h"
 
@@ -268,6 +269,22 @@ private slots:
         QCOMPARE(count(rig.log(), koopman::protocol::MessageKind::Start), startsBefore);
         QCOMPARE(startsBefore, std::size_t(2));
         QCOMPARE(recorded.count(), 2);
+
+        // A KNM (nonlinear in u) is refused with the reason, before Start (when its plugin is
+        // built: the fit throws otherwise).
+        koopman::FitRequest knm = request;
+        knm.config.model = "nonlinear";
+        try {
+            const koopman::FitOutcome f = koopman::runFit(excitation, knm, plugins_->lookup());
+            const QString knmFile = rig.dir.filePath(QStringLiteral("MODEL-knm.json"));
+            writeJson(knmFile, koopman::savedModelJson(f, excitation, "test"));
+            chooser->chooseFile(knmFile);
+            QVERIFY2(tab->problem().contains(QStringLiteral("nonlinear in u")),
+                     qPrintable(tab->problem()));
+            QVERIFY(!start->isEnabled());
+        } catch (const std::exception& e) {
+            qInfo("control_tab: no KNM to refuse (%s)", e.what());
+        }
 
         // An output bound that is not a number is named before anything is sent.
         chooser->chooseFile(modelFile);

@@ -14,6 +14,7 @@ namespace kw {
 const QString ModelChooser::kFitted = QStringLiteral("\u0001fitted");
 
 ModelChooser::ModelChooser(QWidget* parent) : QWidget(parent) {
+    setObjectName(QStringLiteral("overlayChooser")); // configure() renames it for other uses
     auto* grid = new QGridLayout(this);
     grid->setContentsMargins(0, 0, 0, 0);
     grid->setVerticalSpacing(1);
@@ -110,6 +111,18 @@ QString ModelChooser::modelFile() const {
 
 int ModelChooser::horizon() const {
     return horizon_->value();
+}
+
+void ModelChooser::configure(const QString& prefix, const QString& modelTip,
+                             const QString& horizonPrefix, const QString& horizonTip) {
+    setObjectName(prefix + QStringLiteral("Chooser"));
+    model_->setObjectName(prefix + QStringLiteral("Model"));
+    model_->setToolTip(modelTip);
+    open_->setObjectName(prefix + QStringLiteral("Open"));
+    horizon_->setObjectName(prefix + QStringLiteral("Horizon"));
+    horizon_->setPrefix(horizonPrefix);
+    horizon_->setToolTip(horizonTip);
+    problem_->setObjectName(prefix + QStringLiteral("Problem"));
 }
 
 void ModelChooser::setProblem(const QString& text) {

@@ -22,10 +22,10 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
-#include <QVBoxLayout>
 #include <QPushButton>
 #include <QScrollArea>
 #include <QStandardPaths>
+#include <QVBoxLayout>
 
 #include <cmath>
 #include <limits>
@@ -341,6 +341,9 @@ void ControlTab::setPanelState(bool canStart, bool recording) {
          std::initializer_list<QWidget*>{chooser_, referenceBox_, openReference_, q_, r_, s_,
                                          settle_, duration_, yMin_, yMax_, session_, run_})
         w->setEnabled(!recording);
+    // During its run the setup is read-only: its room goes to the plot (a laptop's dock has
+    // no room for both).
+    setupArea_->setVisible(!(recording && mine_));
 }
 
 double ControlTab::samplePeriod() const {
@@ -444,7 +447,10 @@ void ControlTab::check() {
         try {
             reference_ = makeReference();
         } catch (const std::exception& e) {
-            why = tr("Reference: %1").arg(what(e));
+            QString reason = what(e); // the generator's own messages start "reference: "
+            if (reason.startsWith(QStringLiteral("reference: ")))
+                reason.remove(0, 11);
+            why = tr("Reference: %1").arg(reason);
         }
     }
     koopman::ControlWeights w;
@@ -468,7 +474,7 @@ void ControlTab::check() {
     }
     // Also under the model row, wrapped: the line above the plot has room for one line only.
     chooser_->setProblem(modelProblem_.isEmpty() && why.startsWith(tr("Refused")) ? why
-                                                                                 : modelProblem_);
+                                                                                  : modelProblem_);
     if (why.isEmpty() && std::lround(runSeconds() / samplePeriod()) <= 1)
         why = tr("Duration: the run needs more than one sample.");
     const QString folder = session_->text().trimmed();
@@ -491,11 +497,12 @@ void ControlTab::check() {
     showProblem(why);
     if (why.isEmpty()) {
         problemLabel_->setStyleSheet(QString());
-        problemLabel_->setFullText(tr("Start runs %1 on %2: %3 samples (%4 s) into %5.")
-                                   .arg(run_->text(), QString::fromStdString(rig_.identity.name))
-                                   .arg(std::lround(runSeconds() / samplePeriod()))
-                                   .arg(runSeconds())
-                                   .arg(folder));
+        problemLabel_->setFullText(
+            tr("Start runs %1 on %2: %3 samples (%4 s) into %5.")
+                .arg(run_->text(), QString::fromStdString(rig_.identity.name))
+                .arg(std::lround(runSeconds() / samplePeriod()))
+                .arg(runSeconds())
+                .arg(folder));
     }
     setPanelState(canStart_, panelRecording_);
 }

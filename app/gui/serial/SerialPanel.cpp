@@ -1,7 +1,7 @@
 #include "gui/serial/SerialPanel.h"
 
-#include "gui/plots/PlotStyle.h"
 #include "gui/panels/ElidedLabel.h"
+#include "gui/plots/PlotStyle.h"
 #include "gui/serial/ControlTab.h"
 #include "gui/serial/LiveRunPlots.h"
 #include "gui/serial/ModelChooser.h"
@@ -31,8 +31,8 @@
 #include <QPushButton>
 #include <QSettings>
 #include <QShortcut>
-#include <QStandardPaths>
 #include <QSpinBox>
+#include <QStandardPaths>
 #include <QTabWidget>
 #include <QVBoxLayout>
 #include <qcustomplot.h>
@@ -274,6 +274,7 @@ void SerialPanel::buildUi() {
     connect(control_, &ControlTab::stopRequested, this, &SerialPanel::stopRecording);
     connect(control_, &ControlTab::message, this, &SerialPanel::message);
     connect(stop_, &QPushButton::clicked, this, &SerialPanel::stopRecording);
+    connect(pages_, &QTabWidget::currentChanged, this, &SerialPanel::checkTarget);
     connect(browse, &QPushButton::clicked, this, [this] {
         const QString dir = QFileDialog::getExistingDirectory(this, tr("Session folder"));
         if (!dir.isEmpty())
@@ -396,7 +397,10 @@ void SerialPanel::checkTarget() {
                       .arg(reasonWithoutPlace(QString::fromUtf8(e.what())));
         }
     }
-    newSession_->setVisible(misfit);
+    // The Control page records into its own session: the Excitation page's problems are not
+    // its own.
+    const bool onControl = identified_ && pages_->currentWidget() == control_;
+    newSession_->setVisible(misfit && !onControl);
     if (why.isEmpty() && !recording_) {
         // Propose the next free name: rec-01 taken → rec-02, and so on.
         const QString proposed = nextFreeRunName(run_->text().trimmed(), sessionRuns_, folder);
@@ -411,6 +415,9 @@ void SerialPanel::checkTarget() {
     blocker_ = why;
     if (!identified_ && why.isEmpty())
         blockerLabel_->setFullText(tr("Connect a rig to record."));
+    else if (onControl)
+        blockerLabel_->setFullText(tr("On this page, Start control runs the loop; Start above "
+                                      "records on the Excitation page."));
     else if (why.isEmpty())
         blockerLabel_->setFullText(tr("Start records %1: %2 samples (%3 s) into %4.")
                                        .arg(run_->text())
@@ -419,8 +426,8 @@ void SerialPanel::checkTarget() {
                                        .arg(folder));
     else
         blockerLabel_->setFullText(why);
-    blockerLabel_->setStyleSheet(why.isEmpty() ? QString()
-                                               : QStringLiteral("QLabel { color: #a04000; }"));
+    blockerLabel_->setStyleSheet(
+        why.isEmpty() || onControl ? QString() : QStringLiteral("QLabel { color: #a04000; }"));
     updateButtons();
 }
 
@@ -534,7 +541,7 @@ void SerialPanel::onIdentified() {
     live_->setChannels(rig_);
     overlay_->setRig(rig_);
     control_->setRig(rig_, connectedPath_, recorder_); // connected after the panel's slots
-    QSettings().setValue(kPortKey, portPath()); // remembered: next time it is preselected
+    QSettings().setValue(kPortKey, portPath());        // remembered: next time it is preselected
     updatePreview();
     showStatus(tr("Connected to %1.").arg(connectedPath_));
     emit message(tr("serial: connected to %1 on %2")
@@ -624,15 +631,15 @@ void SerialPanel::onProgress(qulonglong received, qulonglong dropped, qulonglong
     const double remaining =
         static_cast<double>(planned - std::min(planned, received)) * samplePeriod_;
     counters_->setFullText(tr("%1: %2 / %3 samples · dropped %4 · duplicates %5 · malformed %6 · "
-                          "%7 s elapsed · %8 s left")
-                           .arg(QString::fromStdString(running_.run))
-                           .arg(received)
-                           .arg(planned)
-                           .arg(dropped)
-                           .arg(duplicates)
-                           .arg(malformed)
-                           .arg(elapsed_.elapsed() / 1000.0, 0, 'f', 1)
-                           .arg(remaining, 0, 'f', 1));
+                              "%7 s elapsed · %8 s left")
+                               .arg(QString::fromStdString(running_.run))
+                               .arg(received)
+                               .arg(planned)
+                               .arg(dropped)
+                               .arg(duplicates)
+                               .arg(malformed)
+                               .arg(elapsed_.elapsed() / 1000.0, 0, 'f', 1)
+                               .arg(remaining, 0, 'f', 1));
 }
 
 void SerialPanel::onRunFinished(const kw::serial::RecordingOutcome& outcome) {
@@ -643,13 +650,13 @@ void SerialPanel::onRunFinished(const kw::serial::RecordingOutcome& outcome) {
     const QString reason = QString::fromStdString(outcome.reason);
     if (outcome.runCreated)
         counters_->setFullText(tr("%1: %2 of %3 samples on disk · dropped %4 · duplicates %5 · "
-                              "malformed %6")
-                               .arg(run)
-                               .arg(outcome.onDisk)
-                               .arg(outcome.plannedSamples)
-                               .arg(outcome.counts.dropped)
-                               .arg(outcome.counts.duplicates)
-                               .arg(outcome.counts.malformed));
+                                  "malformed %6")
+                                   .arg(run)
+                                   .arg(outcome.onDisk)
+                                   .arg(outcome.plannedSamples)
+                                   .arg(outcome.counts.dropped)
+                                   .arg(outcome.counts.duplicates)
+                                   .arg(outcome.counts.malformed));
     // An emergency stop keeps its red line; anything else says how the run ended.
     if (!status_->text().startsWith(tr("EMERGENCY STOP")))
         showStatus(outcome.complete
@@ -687,7 +694,9 @@ void SerialPanel::updateButtons() {
     port_->setEnabled(!recorder_);
     baud_->setEnabled(!recorder_);
     refresh_->setEnabled(!recorder_);
-    start_->setEnabled(ready_ && !recording_ && blocker_.isEmpty());
+    // On the Control page the page's own Start runs; this one would record an excitation.
+    start_->setEnabled(ready_ && !recording_ && blocker_.isEmpty() &&
+                       pages_->currentWidget() != control_);
     start_->setToolTip(blocker_);
     stop_->setEnabled(recording_);
     emergency_->setEnabled(true); // always

@@ -147,7 +147,11 @@ private slots:
         auto* start = tab->findChild<QPushButton*>(QStringLiteral("controlStart"));
         QTRY_VERIFY_WITH_TIMEOUT(start->isEnabled(), 5000);
         QTest::mouseClick(start, Qt::LeftButton);
+        // While it runs the setup is read-only and gives its room to the plot; back after.
+        auto* setup = tab->findChild<QWidget*>(QStringLiteral("controlSetup"));
+        QVERIFY(setup && !setup->isVisible());
         QTRY_COMPARE_WITH_TIMEOUT(recorded.count(), 2, 20000);
+        QTRY_VERIFY_WITH_TIMEOUT(setup->isVisible(), 2000);
         QCOMPARE(recorded.at(1).at(0).toString(), controlFolder);
         QCOMPARE(recorded.at(1).at(1).toString(), QStringLiteral("ctl-01"));
         QVERIFY(recorded.at(1).at(2).toBool());
@@ -186,11 +190,10 @@ private slots:
             koopman::generateReference(shape, saved.outputs, saved.scaling.outputs()).reference;
         for (koopman::Index k = 0; k < run->t.size(); ++k) {
             const double want = expected.at(k)(0);
-            QVERIFY2(std::abs(run->aux(k, refColumn) - want) <= 1e-9 * std::max(1.0, std::abs(want)),
-                     qPrintable(QStringLiteral("k %1: %2 vs %3")
-                                    .arg(k)
-                                    .arg(run->aux(k, refColumn))
-                                    .arg(want)));
+            QVERIFY2(
+                std::abs(run->aux(k, refColumn) - want) <= 1e-9 * std::max(1.0, std::abs(want)),
+                qPrintable(
+                    QStringLiteral("k %1: %2 vs %3").arg(k).arg(run->aux(k, refColumn)).arg(want)));
         }
         // The reference moves: a constant one could not tell a wrong shape from the right one.
         QVERIFY(expected.values.col(0).maxCoeff() - expected.values.col(0).minCoeff() > 5.0);
@@ -256,8 +259,20 @@ private slots:
         const QString renamedFile = rig.dir.filePath(QStringLiteral("MODEL-bend.json"));
         writeJson(renamedFile, renamed);
         chooser->chooseFile(renamedFile);
-        QTRY_VERIFY_WITH_TIMEOUT(panel.findChild<QPushButton*>(QStringLiteral("serialStart"))
-                                     ->isEnabled(), 5000); // the rig is ready again
+        // A control run shows its page; there the panel's own Start (an excitation) is not
+        // offered, the line above the pages says which Start does what.
+        auto* pages = panel.findChild<QTabWidget*>(QStringLiteral("serialPages"));
+        auto* topStart = panel.findChild<QPushButton*>(QStringLiteral("serialStart"));
+        QCOMPARE(pages->currentWidget(), static_cast<QWidget*>(tab));
+        QVERIFY(!topStart->isEnabled());
+        const auto* hint = panel.findChild<QLabel*>(QStringLiteral("serialStartBlocker"));
+        QVERIFY2(hint->toolTip().contains(QStringLiteral("Start control runs the loop")) ||
+                     hint->text().contains(QStringLiteral("Start control runs the loop")),
+                 qPrintable(hint->text()));
+        pages->setCurrentIndex(0); // the Rig page: the panel's Start is offered again
+        QTRY_VERIFY_WITH_TIMEOUT(topStart->isEnabled(), 5000); // the rig is ready again
+        pages->setCurrentWidget(tab);
+        QVERIFY(!topStart->isEnabled());
         QVERIFY2(tab->problem().contains(QStringLiteral("'bend'")) &&
                      tab->problem().contains(QStringLiteral("output channel 1")),
                  qPrintable(tab->problem()));
@@ -381,7 +396,8 @@ private slots:
         QApplication::sendEvent(q, &wheel);
         QCOMPARE(q->value(), 1.0);
         qInfo("control_tab: at 1366x768 the dock is %d px wide, the setup %d px high, the plot %d "
-              "px high", viewport.width(), setup->height(), plot->height());
+              "px high",
+              viewport.width(), setup->height(), plot->height());
     }
 };
 

@@ -60,6 +60,36 @@ void BM_GramSolve(benchmark::State& state) {
 }
 BENCHMARK(BM_GramSolve)->Arg(1000)->Arg(2405)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// The eigen solve of an N x N Gram with t < N/2 right-hand sides: the path of a KNM (t = n)
+// and of a wide KBM (t ≈ N/4), DSYTRD + DSTEMR + DORMTR, which the guard's estimate counts
+// as 4/3 N³ (the tridiagonalization) + 8 N² t (the reflectors and the tridiagonal's
+// eigenvectors, there and back). Reported against that count, and against the time the
+// same count takes at the calibrated rate.
+void BM_GramSolveNarrow(benchmark::State& state) {
+    const koopman::Index n = state.range(0), t = state.range(1);
+    const koopman::Matrix r = koopman::Matrix::Random(2 * n, n);
+    const koopman::Matrix gram = r.transpose() * r;
+    const koopman::Matrix cross = koopman::Matrix::Random(n, t);
+    for (auto _ : state) {
+        const koopman::Matrix x = koopman::solveGram(gram, cross, 0.0);
+        benchmark::DoNotOptimize(x.data());
+    }
+    const double nn = double(n), counted = 4.0 / 3.0 * nn * nn * nn + 8.0 * nn * nn * double(t);
+    state.counters["N"] = nn;
+    state.counters["t"] = double(t);
+    state.counters["counted_GFLOP/s"] =
+        benchmark::Counter(1e-9 * counted, benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["counted_at_rate_s"] = counted / kwbench::blasRates().syrk;
+}
+BENCHMARK(BM_GramSolveNarrow)
+    ->Args({1000, 2})
+    ->Args({2405, 2})
+    ->Args({4000, 2})
+    ->Args({4000, 1000})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
+
 /// The KLM regressor [ψ(ζ_k), u_k] and target ψ(ζ_{k+1}) of the soft3d session (d = 1).
 struct Regression {
     koopman::Matrix r;

@@ -249,12 +249,17 @@ def main():
                         "output): the ones it refused are skipped here too")
     a.add_argument("--json")
     args = a.parse_args()
-    fitted = None
+    fitted, kernel = None, set()
     if args.cells_of:
         with open(args.cells_of) as f:
-            fitted = {(r["basis"], r["model"], r["degree"])
-                      for r in json.load(f)["results"]
-                      if r.get("basis") and r["status"] != "refused"}
+            # Kernel-route cells (docs/kernel-route.md) have millions of features: a numpy
+            # that holds R whole cannot take them, so they are counted apart.
+            results = json.load(f)["results"]
+            fitted = {(r["basis"], r["model"], r["degree"]) for r in results
+                      if r.get("basis") and r["status"] != "refused"
+                      and r.get("route") != "kernel"}
+            kernel = {(r["basis"], r["model"], r["degree"]) for r in results
+                      if r.get("route") == "kernel" and r["status"] != "refused"}
     lo, hi = (int(x) for x in args.degrees.split("-"))
     m, n, train, test = load_session(args.session)
     (uc, uh), (yc, yh) = scaling(train)
@@ -271,7 +276,9 @@ def main():
                 nz = p + nh + 1
                 columns = {"linear": nz + m, "bilinear": nz + m * (nz - 1) + m}.get(model, nz)
                 rec = {"basis": family, "model": model, "degree": rho, "columns": columns}
-                if fitted is not None and (family, model, rho) not in fitted:
+                if fitted is not None and (family, model, rho) in kernel:
+                    rec["status"] = "skipped (kernel route)"
+                elif fitted is not None and (family, model, rho) not in fitted:
                     rec["status"] = "skipped"
                 elif fitted is None and columns > args.max_columns:
                     rec["status"] = "skipped"

@@ -1,9 +1,9 @@
 #include "koopman/evaluation/MachineRate.h"
 
-#include "koopman/models/Blas.h"
-#include "koopman/models/BlasThreads.h"
 #include "koopman/Error.h"
 #include "koopman/data/SafeInput.h"
+#include "koopman/models/Blas.h"
+#include "koopman/models/BlasThreads.h"
 
 #include <nlohmann/json.hpp>
 
@@ -59,23 +59,36 @@ double environmentRate() {
     return (end && *end == '\0' && std::isfinite(rate) && rate > 0.0) ? rate : 0.0;
 }
 
-double cachedRate(const std::string& cacheFile, const std::string& key) {
+/// A cached rate and the load per core the machine had when it was measured (0 for a cache
+/// that does not say: one written before the load was kept, taken as measured quiet).
+struct CachedRate {
+    double rate = 0.0;
+    double loadPerCore = 0.0;
+};
+
+CachedRate cachedRate(const std::string& cacheFile, const std::string& key) {
     // A cache that is missing, not a regular file, too large, too deep or not JSON is just
     // not used: the rate is measured again.
     nlohmann::json j;
     try {
         j = readJsonFile(cacheFile, std::uintmax_t(1) << 20, cacheFile);
     } catch (const InputError&) {
-        return 0.0;
+        return {};
     }
     if (!j.is_object() || j.value("key", std::string()) != key || !j.contains("flops_per_second") ||
         !j["flops_per_second"].is_number())
-        return 0.0;
+        return {};
     const double rate = j["flops_per_second"].get<double>();
-    return (std::isfinite(rate) && rate > 0.0) ? rate : 0.0;
+    if (!std::isfinite(rate) || rate <= 0.0)
+        return {};
+    double load = 0.0;
+    if (j.contains("load_per_core") && j["load_per_core"].is_number())
+        load = j["load_per_core"].get<double>();
+    return {rate, std::isfinite(load) && load > 0.0 ? load : 0.0};
 }
 
-void writeCache(const std::string& cacheFile, const std::string& key, double rate) {
+void writeCache(const std::string& cacheFile, const std::string& key, double rate,
+                double loadPerCore) {
     std::error_code ec;
     const std::filesystem::path path(cacheFile);
     if (path.has_parent_path())
@@ -87,7 +100,11 @@ void writeCache(const std::string& cacheFile, const std::string& key, double rat
         std::ofstream out(partial);
         if (!out)
             return;
-        out << nlohmann::json{{"key", key}, {"flops_per_second", rate}}.dump(2) << '\n';
+        out << nlohmann::json{{"key", key},
+                              {"flops_per_second", rate},
+                              {"load_per_core", loadPerCore}}
+                   .dump(2)
+            << '\n';
         if (!out)
             return;
     }
@@ -116,29 +133,52 @@ double measureFlopsRate() {
     return std::min(syrk, gemm);
 }
 
+double loadPerCore() {
+    std::ifstream in("/proc/loadavg");
+    double oneMinute = 0.0;
+    if (!(in >> oneMinute) || !std::isfinite(oneMinute) || oneMinute < 0.0)
+        return 0.0;
+    return oneMinute / double(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 MachineRate knownMachineRate(const std::string& cacheFile) {
     if (const double rate = environmentRate(); rate > 0.0)
         return {rate, "KOOPMAN_FLOPS_RATE"};
     if (!cacheFile.empty())
-        if (const double rate = cachedRate(cacheFile, machineRateKey()); rate > 0.0)
-            return {rate, "cached"};
+        if (const CachedRate cached = cachedRate(cacheFile, machineRateKey()); cached.rate > 0.0)
+            return {cached.rate, "cached"};
     return {};
 }
 
 MachineRate machineRate(const std::string& cacheFile) {
-    if (const MachineRate known = knownMachineRate(cacheFile); known.source != "nominal")
-        return known;
+    return machineRate(cacheFile, loadPerCore());
+}
+
+MachineRate machineRate(const std::string& cacheFile, double loadNow) {
+    if (const double rate = environmentRate(); rate > 0.0)
+        return {rate, "KOOPMAN_FLOPS_RATE"};
     const std::string key = machineRateKey();
+    const CachedRate cached = cacheFile.empty() ? CachedRate{} : cachedRate(cacheFile, key);
+    // A rate measured while other work shared the cores is a fraction of the machine's (a
+    // first run during a build cached a quarter of this machine's rate, and the guard then
+    // refused sweep cells that take minutes). It is used until the machine is quiet, then
+    // measured again; the larger of the two is kept.
+    const bool measuredBusy = cached.loadPerCore > kBusyLoadPerCore;
+    if (cached.rate > 0.0 && !(measuredBusy && loadNow <= kBusyLoadPerCore))
+        return {cached.rate, "cached"};
     MachineRate measured{kNominalFlopsPerSecond, "nominal"};
     try {
         const double rate = measureFlopsRate();
         if (std::isfinite(rate) && rate > 0.0)
             measured = {rate, "measured"};
     } catch (const std::exception&) {
-        return measured; // a BLAS that cannot run a calibration still leaves the nominal rate
+        // A BLAS that cannot run a calibration leaves the nominal rate, or the cached one.
+        return cached.rate > 0.0 ? MachineRate{cached.rate, "cached"} : measured;
     }
+    if (cached.rate > measured.flopsPerSecond)
+        measured.flopsPerSecond = cached.rate;
     if (!cacheFile.empty())
-        writeCache(cacheFile, key, measured.flopsPerSecond);
+        writeCache(cacheFile, key, measured.flopsPerSecond, std::max(0.0, loadNow));
     return measured;
 }
 

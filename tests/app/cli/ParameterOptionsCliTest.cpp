@@ -78,7 +78,7 @@ private slots:
     }
 
     void helpListsEveryParameterWithItsBounds() {
-        for (const QString command : {QStringLiteral("fit"), QStringLiteral("sweep")}) {
+        for (const QString& command : {QStringLiteral("fit"), QStringLiteral("sweep")}) {
             const CliResult r = runCli({command, QStringLiteral("--help")});
             QCOMPARE(r.exitCode, 0);
             const QString help = unwrapped(r.out);

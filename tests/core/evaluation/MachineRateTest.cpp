@@ -10,7 +10,9 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include <cmath>
 #include <fstream>
+#include <thread>
 
 namespace {
 
@@ -71,7 +73,7 @@ private slots:
         writeJson(cache, {{"key", "OpenBLAS 0.0.1 (an older machine)"}, {"flops_per_second", 1.0}});
         QCOMPARE(QString::fromStdString(koopman::knownMachineRate(cache.toStdString()).source),
                  QStringLiteral("nominal"));
-        const koopman::MachineRate r = koopman::machineRate(cache.toStdString());
+        const koopman::MachineRate r = koopman::machineRate(cache.toStdString(), 0.2);
         QCOMPARE(QString::fromStdString(r.source), QStringLiteral("measured"));
         // Any machine that runs this suite does more than 50 MFLOP/s in DGEMM.
         QVERIFY2(r.flopsPerSecond > 5e7, qPrintable(QString::number(r.flopsPerSecond)));
@@ -79,9 +81,69 @@ private slots:
         QCOMPARE(QString::fromStdString(written["key"].get<std::string>()),
                  QString::fromStdString(koopman::machineRateKey()));
         QCOMPARE(written["flops_per_second"].get<double>(), r.flopsPerSecond);
-        // The next process finds it.
-        QCOMPARE(QString::fromStdString(koopman::machineRate(cache.toStdString()).source),
+        QCOMPARE(written["load_per_core"].get<double>(), 0.2);
+        // The next process finds it, busy or not.
+        for (const double load : {0.0, 0.2, 3.0})
+            QCOMPARE(QString::fromStdString(koopman::machineRate(cache.toStdString(), load).source),
+                     QStringLiteral("cached"));
+    }
+
+    // A rate measured while other work shared the cores is used while the machine stays busy,
+    // and measured again once it is quiet.
+    void aRateMeasuredBusyIsMeasuredAgainWhenTheMachineIsQuiet() {
+        QTemporaryDir dir;
+        const QString cache = dir.filePath(QStringLiteral("rate.json"));
+        writeJson(cache, {{"key", koopman::machineRateKey()},
+                          {"flops_per_second", 1.0},
+                          {"load_per_core", 3.0}});
+        const koopman::MachineRate busy = koopman::machineRate(cache.toStdString(), 2.5);
+        QCOMPARE(QString::fromStdString(busy.source), QStringLiteral("cached"));
+        QCOMPARE(busy.flopsPerSecond, 1.0);
+
+        const koopman::MachineRate quiet = koopman::machineRate(cache.toStdString(), 0.1);
+        QCOMPARE(QString::fromStdString(quiet.source), QStringLiteral("measured"));
+        QVERIFY2(quiet.flopsPerSecond > 5e7, qPrintable(QString::number(quiet.flopsPerSecond)));
+        const nlohmann::json written = readJson(cache);
+        QCOMPARE(written["flops_per_second"].get<double>(), quiet.flopsPerSecond);
+        QCOMPARE(written["load_per_core"].get<double>(), 0.1);
+        // Measured quiet now: kept, however busy the machine becomes.
+        QCOMPARE(QString::fromStdString(koopman::machineRate(cache.toStdString(), 4.0).source),
                  QStringLiteral("cached"));
+    }
+
+    void aMeasurementAgainKeepsTheLargerRate() {
+        QTemporaryDir dir;
+        const QString cache = dir.filePath(QStringLiteral("rate.json"));
+        const double unbeatable = 1e18; // no machine measures this
+        writeJson(cache, {{"key", koopman::machineRateKey()},
+                          {"flops_per_second", unbeatable},
+                          {"load_per_core", 1.5}});
+        const koopman::MachineRate r = koopman::machineRate(cache.toStdString(), 0.0);
+        QCOMPARE(QString::fromStdString(r.source), QStringLiteral("measured"));
+        QCOMPARE(r.flopsPerSecond, unbeatable);
+        QCOMPARE(readJson(cache)["load_per_core"].get<double>(), 0.0);
+    }
+
+    void aCacheWithoutItsLoadCountsAsMeasuredQuiet() {
+        QTemporaryDir dir;
+        const QString cache = dir.filePath(QStringLiteral("rate.json"));
+        writeJson(cache, {{"key", koopman::machineRateKey()}, {"flops_per_second", 2.5e9}});
+        for (const double load : {0.0, 3.0})
+            QCOMPARE(koopman::machineRate(cache.toStdString(), load).flopsPerSecond, 2.5e9);
+    }
+
+    void theLoadPerCoreIsReadFromTheSystem() {
+        const double load = koopman::loadPerCore();
+        QVERIFY(std::isfinite(load) && load >= 0.0);
+        if (QFileInfo::exists(QStringLiteral("/proc/loadavg"))) {
+            std::ifstream in("/proc/loadavg");
+            double oneMinute = -1.0;
+            in >> oneMinute;
+            const double cores = double(std::max(1u, std::thread::hardware_concurrency()));
+            // The 1-minute average moves slowly: read twice within microseconds.
+            QVERIFY2(std::abs(load - oneMinute / cores) < 0.05,
+                     qPrintable(QStringLiteral("%1 vs %2").arg(load).arg(oneMinute / cores)));
+        }
     }
 
     void aMissingOrCorruptCacheIsMeasuredAndWritten() {

@@ -28,11 +28,21 @@ struct MachineRate {
 /// a 1024 x 1024 DGEMM (2n³). About a quarter of a second on a 2-core machine.
 [[nodiscard]] double measureFlopsRate();
 
+/// Above this 1-minute load average per core a machine counts as busy: a rate measured then
+/// is a fraction of the machine's.
+constexpr double kBusyLoadPerCore = 0.5;
 /// The rate for this host: KOOPMAN_FLOPS_RATE (flop/s, e.g. "2e9") when set and positive;
 /// else the rate cached in `cacheFile` when its key is machineRateKey(); else measured now and
-/// written to `cacheFile` (folders created; a cache that cannot be written is only not
-/// written). An empty `cacheFile` measures without caching. Never throws.
+/// written to `cacheFile` with the load it was measured at (folders created; a cache that
+/// cannot be written is only not written). A cached rate that was measured busy is measured
+/// again once the machine is quiet, and the larger rate kept. An empty `cacheFile` measures
+/// without caching. Never throws.
 [[nodiscard]] MachineRate machineRate(const std::string& cacheFile);
+/// machineRate with the machine's load per core given (`/proc/loadavg`'s 1-minute average over
+/// the cores in the other one), so that the busy/quiet rule can be tested.
+[[nodiscard]] MachineRate machineRate(const std::string& cacheFile, double loadPerCoreNow);
+/// The 1-minute load average per core (`/proc/loadavg`), 0 where it cannot be read.
+[[nodiscard]] double loadPerCore();
 
 /// What machineRate would return without measuring: the environment's rate, else the cached
 /// one for this machine, else the nominal rate (source "nominal").

@@ -52,10 +52,7 @@ class ModelOverlayTest : public QObject {
 
 private slots:
     void initTestCase() {
-        QStandardPaths::setTestModeEnabled(true);
-        QCoreApplication::setOrganizationName(QStringLiteral("koopman-workbench-test"));
-        QSettings().clear();
-        qputenv("KOOPMAN_RIG_DIR", rigDir_.path().toLocal8Bit());
+        kwtest::isolateSerialTest(rigDir_);
         plugins_ = kwtest::loadPlugins();
         if (plugins_->entries("model").empty())
             QSKIP("the model plugins are not built");

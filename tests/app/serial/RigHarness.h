@@ -8,8 +8,11 @@
 
 #include "koopman/protocol/FrameParser.h"
 
+#include <QCoreApplication>
 #include <QFile>
+#include <QSettings>
 #include <QSignalSpy>
+#include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QThread>
 #include <QtTest>
@@ -19,6 +22,15 @@
 #include <vector>
 
 namespace kwtest {
+
+/// A serial test's own world: Qt's test paths, its own settings (cleared, so no port or
+/// folder remembered by another test is preselected) and its own folder of virtual rigs.
+inline void isolateSerialTest(const QTemporaryDir& rigDir) {
+    QStandardPaths::setTestModeEnabled(true);
+    QCoreApplication::setOrganizationName(QStringLiteral("koopman-workbench-test"));
+    QSettings().clear();
+    qputenv("KOOPMAN_RIG_DIR", rigDir.path().toLocal8Bit());
+}
 
 /// One line of the rig's log: its tag and, for a valid line, the parsed message.
 struct LogEntry {

@@ -17,9 +17,9 @@
 #include <QComboBox>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
-#include <QGroupBox>
 #include <QFont>
 #include <QFontMetrics>
+#include <QGroupBox>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
@@ -73,12 +73,7 @@ class SerialPanelTest : public QObject {
     QTemporaryDir rigDir_; ///< where this test's virtual rigs are announced
 
 private slots:
-    void initTestCase() {
-        QStandardPaths::setTestModeEnabled(true);
-        QCoreApplication::setOrganizationName(QStringLiteral("koopman-workbench-test"));
-        QSettings().clear();
-        qputenv("KOOPMAN_RIG_DIR", rigDir_.path().toLocal8Bit());
-    }
+    void initTestCase() { kwtest::isolateSerialTest(rigDir_); }
 
     void previewIsTheExcitation() {
         kw::SerialPanel panel;
@@ -112,10 +107,10 @@ private slots:
         QFont bold = stop->font();
         bold.setBold(true);
         const int needed = QFontMetrics(bold).horizontalAdvance(stop->text());
-        QVERIFY2(needed + 8 <= stop->width(),
-                 qPrintable(QStringLiteral("%1 px of text in a %2 px button")
-                                .arg(needed)
-                                .arg(stop->width())));
+        QVERIFY2(
+            needed + 8 <= stop->width(),
+            qPrintable(
+                QStringLiteral("%1 px of text in a %2 px button").arg(needed).arg(stop->width())));
         QVERIFY(stop->geometry().right() < panel.width());
     }
 
@@ -142,17 +137,17 @@ private slots:
         const auto none = [](const QString&) { return false; };
         const auto all = [](const QString&) { return true; };
         // Beside the open session, named after the rig.
-        QCOMPARE(kw::proposeRecordingFolder(demo, QStringLiteral("soft2d"), QStringLiteral("/fb"),
-                                            none),
-                 dir.filePath(QStringLiteral("soft2d-recordings")));
+        QCOMPARE(
+            kw::proposeRecordingFolder(demo, QStringLiteral("soft2d"), QStringLiteral("/fb"), none),
+            dir.filePath(QStringLiteral("soft2d-recordings")));
         // An existing folder that is not the rig's is skipped; one that is, is reused.
         QVERIFY(QDir().mkpath(dir.filePath(QStringLiteral("soft2d-recordings"))));
-        QCOMPARE(kw::proposeRecordingFolder(demo, QStringLiteral("soft2d"), QStringLiteral("/fb"),
-                                            none),
-                 dir.filePath(QStringLiteral("soft2d-recordings-2")));
-        QCOMPARE(kw::proposeRecordingFolder(demo, QStringLiteral("soft2d"), QStringLiteral("/fb"),
-                                            all),
-                 dir.filePath(QStringLiteral("soft2d-recordings")));
+        QCOMPARE(
+            kw::proposeRecordingFolder(demo, QStringLiteral("soft2d"), QStringLiteral("/fb"), none),
+            dir.filePath(QStringLiteral("soft2d-recordings-2")));
+        QCOMPARE(
+            kw::proposeRecordingFolder(demo, QStringLiteral("soft2d"), QStringLiteral("/fb"), all),
+            dir.filePath(QStringLiteral("soft2d-recordings")));
         // A rig name that is no file name is made one.
         QCOMPARE(kw::rigFolderStem(QStringLiteral("arm #2/b")), QStringLiteral("arm--2-b"));
         QCOMPARE(kw::rigFolderStem(QString()), QStringLiteral("rig"));
@@ -275,7 +270,8 @@ private slots:
         QPushButton* fresh = button(panel, "serialNewSession");
         QVERIFY(fresh->isVisibleTo(&panel));
         QTest::mouseClick(fresh, Qt::LeftButton);
-        const QString proposed = dir.filePath(QStringLiteral("soft3d-virtual-recordings")); // RIG name=
+        const QString proposed =
+            dir.filePath(QStringLiteral("soft3d-virtual-recordings")); // RIG name=
         QCOMPARE(panel.findChild<QLineEdit*>(QStringLiteral("serialSession"))->text(), proposed);
         QVERIFY2(panel.startBlocker().isEmpty(), qPrintable(panel.startBlocker()));
         QVERIFY(!fresh->isVisibleTo(&panel));
@@ -397,7 +393,9 @@ private slots:
         auto* red = panel.findChild<QLabel*>(QStringLiteral("serialStatus"));
         QVERIFY2(red->heightForWidth(red->width()) <= red->height(), // the whole line is seen
                  qPrintable(QStringLiteral("%1 px needed, %2 px high at %3 px wide")
-                                .arg(red->heightForWidth(red->width())).arg(red->height()).arg(red->width())));
+                                .arg(red->heightForWidth(red->width()))
+                                .arg(red->height())
+                                .arg(red->width())));
         QVERIFY(count(rig.log(), "rx", koopman::protocol::MessageKind::Safe) >= 1);
     }
 

@@ -5,6 +5,7 @@
 // that plan, unscaled by hand with the channel scales, must be what the loop reports, sample
 // by sample from the state it starts at; nothing is reported before a plan exists, and a held
 // input (a sample missing from ζ_k) leaves the previous plan in place.
+#include "TestPredictor.h"
 #include "TestSupport.h"
 
 #include "koopman/control/ControlLoop.h"
@@ -22,27 +23,7 @@ using koopman::Vector;
 
 namespace {
 
-/// A stable lifted model, n = 2, m = 2, d = 1, ψ(ζ) = [ζ; tanh ζ₁; 1] (N = 8).
-koopman::LiftedPredictor testPredictor(unsigned seed) {
-    std::mt19937 gen(seed);
-    std::uniform_real_distribution<double> uni(-1.0, 1.0);
-    const Index N = 8, n = 2, m = 2;
-    koopman::LiftedPredictor p;
-    p.a = Matrix::NullaryExpr(N, N, [&] { return uni(gen); });
-    p.a *= 0.9 / p.a.eigenvalues().cwiseAbs().maxCoeff();
-    p.b = Matrix::NullaryExpr(N, m, [&] { return uni(gen); });
-    p.c = Matrix::Zero(n, N);
-    p.c.leftCols(n) = Matrix::Identity(n, n);
-    p.embedding = {2, 2, 1};
-    p.lift = [](const Vector& zeta) {
-        Vector z(8);
-        z.head(6) = zeta;
-        z(6) = std::tanh(zeta(0));
-        z(7) = 1.0;
-        return z;
-    };
-    return p;
-}
+using kwtest::testPredictor;
 
 koopman::MpcSettings testSettings() {
     koopman::MpcSettings s = koopman::defaultMpcSettings(2, 2, 1.0, 0.01, 1.0);

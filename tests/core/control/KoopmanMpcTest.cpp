@@ -4,6 +4,7 @@
 // cost, solved by Eigen's LDLT), the KKT conditions with active bounds, a scalar model's
 // first move derived by hand, the late-solve fallback, the KBM's SQP linearization against
 // its rollout and finite differences, and the refusal of other models.
+#include "TestPredictor.h"
 #include "TestSupport.h"
 
 #include "koopman/Error.h"
@@ -23,28 +24,7 @@ using koopman::Vector;
 
 namespace {
 
-/// A stable lifted model with n = 2, m = 2, d = 1 (q = n(d+1) + m·d = 6) and a lifting that
-/// is not the identity (ψ(ζ) = [ζ; tanh ζ₁; 1], N = 8).
-koopman::LiftedPredictor testPredictor(unsigned seed) {
-    std::mt19937 gen(seed);
-    std::uniform_real_distribution<double> uni(-1.0, 1.0);
-    const Index N = 8, n = 2, m = 2;
-    koopman::LiftedPredictor p;
-    p.a = Matrix::NullaryExpr(N, N, [&] { return uni(gen); });
-    p.a *= 0.9 / p.a.eigenvalues().cwiseAbs().maxCoeff();
-    p.b = Matrix::NullaryExpr(N, m, [&] { return uni(gen); });
-    p.c = Matrix::Zero(n, N);
-    p.c.leftCols(n) = Matrix::Identity(n, n);
-    p.embedding = {2, 2, 1};
-    p.lift = [](const Vector& zeta) {
-        Vector z(8);
-        z.head(6) = zeta;
-        z(6) = std::tanh(zeta(0));
-        z(7) = 1.0;
-        return z;
-    };
-    return p;
-}
+using kwtest::testPredictor;
 
 koopman::MpcSettings settings(int horizon, double bound) {
     koopman::MpcSettings s = koopman::defaultMpcSettings(2, 2, 1.5, 0.02, 0.7);

@@ -102,7 +102,9 @@ private slots:
         window.runSweep();
         QVERIFY(finished.wait(300000));
 
-        QCOMPARE(int(seen.size()), 2 * int(planned.size())); // a start and a finish per cell
+        // A start for each fit (a cell's refit and hold-out fit run as two tasks), a finish
+        // for each cell.
+        QCOMPARE(int(seen.size()), 3 * int(planned.size()));
         double doneWork = 0.0;
         bool workNotCount = false;
         for (const Seen& e : seen) {

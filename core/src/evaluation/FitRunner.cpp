@@ -32,6 +32,8 @@ void checkRequest(const FitRequest& request) {
     if (!(request.validationFraction >= 0.0 && request.validationFraction < 1.0))
         throw InputError("validation fraction: expected a number in [0, 1), got " +
                          std::to_string(request.validationFraction));
+    if (request.part == FitPart::ValidationOnly && !(request.validationFraction > 0.0))
+        throw InputError("a hold-out fit alone needs a validation fraction above 0");
     if (request.maxMemoryBytes < 0.0)
         throw InputError("memory limit: expected a positive number of bytes");
     if (!(request.maxSeconds >= 0.0))
@@ -184,6 +186,15 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
         return out;
     }
 
+    if (request.part == FitPart::ValidationOnly) {
+        out.validation = validate(
+            session, out.config, out.route, modelFactory, basisFactory,
+            splitForValidation(trainParts, request.validationFraction, out.config.delays), cancel);
+        out.train = notScored(out.validation->status);
+        out.test = notScored(out.validation->status);
+        return out;
+    }
+
     try {
         std::shared_ptr<Model> model =
             createModel(modelFactory, out.config, basisFactory, out.route);
@@ -224,17 +235,22 @@ FitOutcome runFit(const Session& session, const FitRequest& request, const Plugi
         return out;
     }
 
-    if (request.validationFraction > 0.0)
-        out.validation = validate(session, out.config, out.route, modelFactory, basisFactory,
-                                  splitForValidation(trainParts, request.validationFraction,
-                                                     out.config.delays),
-                                  cancel);
+    if (request.validationFraction > 0.0 && request.part == FitPart::Both)
+        out.validation = validate(
+            session, out.config, out.route, modelFactory, basisFactory,
+            splitForValidation(trainParts, request.validationFraction, out.config.delays), cancel);
 
     prefixWarnings(out.warnings, "train: ", out.train.warnings);
     prefixWarnings(out.warnings, "test: ", out.test.warnings);
     if (out.train.status == FitStatus::Diverged || out.test.status == FitStatus::Diverged)
         out.status = FitStatus::Diverged;
     return out;
+}
+
+void mergeValidation(FitOutcome& refit, const FitOutcome& validationOnly) {
+    // A Both run reaches the hold-out fit only when the refit ended Ok or Diverged.
+    const bool reached = refit.status == FitStatus::Ok || refit.status == FitStatus::Diverged;
+    refit.validation = reached ? validationOnly.validation : std::nullopt;
 }
 
 const char* toString(FitRoute route) {
@@ -259,8 +275,8 @@ nlohmann::json FitOutcome::toJson() const {
     j["degree"] = lifted ? nlohmann::json(config.degree()) : nlohmann::json(nullptr);
     j["basis_dim"] = dimensionJson(dims.basisDim);
     j["lifted_dim"] = dimensionJson(dims.liftedDim);
-    j["regressor_dim"] = dims.regressorDim == 0 ? nlohmann::json(nullptr)
-                                                : dimensionJson(dims.regressorDim);
+    j["regressor_dim"] =
+        dims.regressorDim == 0 ? nlohmann::json(nullptr) : dimensionJson(dims.regressorDim);
     if (dims.order)
         j["order"] = *dims.order;
     if (lifted)

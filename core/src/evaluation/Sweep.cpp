@@ -214,6 +214,33 @@ std::vector<std::size_t> orderByWork(const std::vector<PlannedCell>& planned) {
     return order;
 }
 
+/// One fit of a cell: its refit (the fit whose numbers the cell reports) or its hold-out fit
+/// (Algorithm 1). A cell's two fits are independent, so they run as two tasks: a wide cell
+/// takes two cores instead of one while the others idle (soft3d's Fourier KBM ρ = 1: 148 s
+/// and 153 s, one after the other). A cell the guard refuses is one task, refused at once.
+struct CellTask {
+    std::size_t cell = 0;
+    FitPart part = FitPart::Both;
+};
+
+std::vector<CellTask> tasksOf(const std::vector<PlannedCell>& planned) {
+    std::vector<CellTask> tasks;
+    for (std::size_t i = 0; i < planned.size(); ++i) {
+        if (!planned[i].refusal.empty()) {
+            tasks.push_back({i, FitPart::Both});
+            continue;
+        }
+        tasks.push_back({i, FitPart::RefitOnly});
+        tasks.push_back({i, FitPart::ValidationOnly});
+    }
+    // Largest first, stable: tasks of equal cost keep the documented order, a cell's two
+    // fits side by side.
+    std::stable_sort(tasks.begin(), tasks.end(), [&](const CellTask& a, const CellTask& b) {
+        return planned[a.cell].work > planned[b.cell].work;
+    });
+    return tasks;
+}
+
 /// What the progress weighs a cell by: a refused cell ends at once, so it is no work.
 double progressWork(const PlannedCell& p) {
     return p.refusal.empty() ? p.work : 0.0;
@@ -249,7 +276,8 @@ std::vector<std::size_t> shardPositions(std::size_t totalCells, SweepShard shard
     std::vector<std::size_t> positions;
     if (shard.count < 1 || shard.index < 1 || shard.index > shard.count)
         return positions;
-    for (std::size_t k = std::size_t(shard.index - 1); k < totalCells; k += std::size_t(shard.count))
+    for (std::size_t k = std::size_t(shard.index - 1); k < totalCells;
+         k += std::size_t(shard.count))
         positions.push_back(k);
     return positions;
 }
@@ -431,7 +459,8 @@ SweepResult runSweepWithStatus(const Session& session, const SweepRequest& reque
     std::map<GroupKey, SweepCell*> leaders;
     std::vector<char> ran(result.cells.size(), 0);
 
-    const CellShare share = cellShareOf(request, result.cells.size());
+    // Every cell is planned at one share: the most tasks that can run at once (two a cell).
+    const CellShare share = cellShareOf(request, 2 * result.cells.size());
     const ScopedBlasThreads cellBlasThreads(share.threads);
 
     // One runFit per cell does both fits of METHOD.md §8: the hold-out fit that ranks the
@@ -443,27 +472,44 @@ SweepResult runSweepWithStatus(const Session& session, const SweepRequest& reque
     // progress.
     const std::vector<PlannedCell> planned =
         assessCells(session, request, plugins, share.rate, result.cells, budget);
-    const std::vector<std::size_t> order = orderByWork(planned);
+    const std::vector<CellTask> tasks = tasksOf(planned);
+    std::vector<int> partsLeft(result.cells.size(), 0);
+    for (const CellTask& t : tasks)
+        ++partsLeft[t.cell];
+    std::vector<FitOutcome> holdOut(result.cells.size()); // the hold-out fits, until merged
     SweepStatus status;
     status.total = static_cast<int>(result.cells.size());
     for (const PlannedCell& p : planned)
         status.totalWork += progressWork(p);
     parallelFor(
-        order.size(), request.jobs,
+        tasks.size(), request.jobs,
         [&](std::size_t position) {
-            const std::size_t i = order[position];
+            const CellTask task = tasks[position];
+            const std::size_t i = task.cell;
             SweepCell& cell = result.cells[i];
-            const std::string label = cell.label();
+            const std::string label =
+                cell.label() + (task.part == FitPart::ValidationOnly ? " (hold-out fit)" : "");
             if (monitor) {
                 const std::lock_guard<std::mutex> lock(mutex);
                 status.running.push_back(label);
                 status.finished.clear();
                 monitor(status);
             }
-            cell.outcome = guardedFit(session, fitRequestOf(cell, request, share.rate), plugins,
-                                      budget, cancel);
+            FitRequest fit = fitRequestOf(cell, request, share.rate);
+            fit.part = task.part;
+            FitOutcome outcome = guardedFit(session, fit, plugins, budget, cancel);
 
             const std::lock_guard<std::mutex> lock(mutex);
+            (task.part == FitPart::ValidationOnly ? holdOut[i] : cell.outcome) = std::move(outcome);
+            const auto runningTask = std::find(status.running.begin(), status.running.end(), label);
+            if (runningTask != status.running.end())
+                status.running.erase(runningTask);
+            partsLeft[i] -= 1;
+            if (partsLeft[i] > 0)
+                return; // the cell's other fit is still running: no cell finished yet
+            if (task.part != FitPart::Both)
+                mergeValidation(cell.outcome, holdOut[i]);
+            holdOut[i] = FitOutcome{};
             ran[i] = 1;
             if (!cell.baseline) {
                 SweepCell*& leader = leaders[groupOf(cell)];
@@ -479,10 +525,7 @@ SweepResult runSweepWithStatus(const Session& session, const SweepRequest& reque
             }
             ++status.done;
             status.doneWork += progressWork(planned[i]);
-            const auto runningHere = std::find(status.running.begin(), status.running.end(), label);
-            if (runningHere != status.running.end())
-                status.running.erase(runningHere);
-            status.finished = label;
+            status.finished = cell.label();
             if (monitor)
                 monitor(status);
         },

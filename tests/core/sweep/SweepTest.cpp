@@ -335,7 +335,12 @@ private slots:
         std::vector<koopman::SweepStatus> seen;
         const SweepResult result = koopman::runSweepWithStatus(
             session_, r, lookup_, [&](const koopman::SweepStatus& s) { seen.push_back(s); });
-        QCOMPARE(seen.size(), 2 * result.cells.size());
+        // A start for each fit (a cell's refit and hold-out fit are two tasks, a refused cell
+        // one), a finish for each cell.
+        std::size_t fits = 0;
+        for (const koopman::PlannedCell& p : planned)
+            fits += p.refusal.empty() ? 2 : 1;
+        QCOMPARE(seen.size(), fits + result.cells.size());
         QCOMPARE(planned.size(), result.cells.size());
         std::set<std::string> started;
         double done = 0.0;

@@ -44,6 +44,12 @@ enum class FitRoute { Features, Kernel };
 [[nodiscard]] const char* toString(FitRoute route);
 
 /// @brief One fit, as `koopman-cli fit` asks for it.
+/// Which of a fit's two fits runFit does (METHOD.md §8): both (the default: the fit on all
+/// training data, then the hold-out fit when validationFraction > 0), or one of them, so that
+/// a sweep can run a wide cell's two fits at once on two cores. Each part is guarded and
+/// reserves its memory on its own.
+enum class FitPart { Both, RefitOnly, ValidationOnly };
+
 struct FitRequest {
     ModelConfig config;          ///< inputs/outputs are filled from the session
     int horizon = 0;             ///< h-step-ahead NRMSE as well when > 0
@@ -56,14 +62,23 @@ struct FitRequest {
     MachineRate rate;
     double validationFraction = 0.0; ///< > 0: fit on the first 1−F of each training part and
                                      ///< score the last F (METHOD.md §8) into `validation`
+    /// ValidationOnly: only the hold-out fit, into `validation` (train and test not scored,
+    /// no model); RefitOnly: everything but it. mergeValidation joins the two.
+    FitPart part = FitPart::Both;
 };
+
+struct FitOutcome;
+/// Gives `refit` (a RefitOnly outcome) the hold-out score of `validationOnly`, as one Both
+/// run would have: only when the refit itself got as far as the hold-out fit (it was not
+/// refused and did not fail), with its `validation` left empty otherwise.
+void mergeValidation(FitOutcome& refit, const FitOutcome& validationOnly);
 
 /// @brief Everything a fit produced: the `fit` JSON object of CONTRACT.md, plus the model.
 struct FitOutcome {
     ModelConfig config;
     ModelDimensions dims;
     FitRoute route = FitRoute::Features; ///< the guard's choice (FitGuard.h)
-    FitStatus status = FitStatus::Ok;   ///< Refused / Failed with `reason`; else the test status
+    FitStatus status = FitStatus::Ok;    ///< Refused / Failed with `reason`; else the test status
     std::string reason;
     PartSetScore train;
     PartSetScore test;
@@ -71,9 +86,9 @@ struct FitOutcome {
     std::optional<PartSetScore> testAhead;
     std::optional<PartSetScore> validation;
     ResourceEstimate estimate;
-    MachineRate rate;                   ///< the rate estimate.seconds was computed at
+    MachineRate rate; ///< the rate estimate.seconds was computed at
     double fitSeconds = 0.0;
-    std::shared_ptr<Model> model;       ///< null when refused or failed
+    std::shared_ptr<Model> model; ///< null when refused or failed
     Scaling scaling;
     std::vector<std::string> warnings;
     /// Extra fields of the `fit` JSON that only a fitted model knows (the SSM's

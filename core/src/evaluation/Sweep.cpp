@@ -463,10 +463,11 @@ SweepResult runSweepWithStatus(const Session& session, const SweepRequest& reque
     const CellShare share = cellShareOf(request, 2 * result.cells.size());
     const ScopedBlasThreads cellBlasThreads(share.threads);
 
-    // One runFit per cell does both fits of METHOD.md §8: the hold-out fit that ranks the
-    // degree (test parts never take part) and the fit on all training data whose numbers
-    // the cell reports. Only the current leader of each group keeps its model, so a wide
-    // sweep never holds every fitted model at once.
+    // Each cell's two fits of METHOD.md §8 are two runFit tasks (tasksOf): the hold-out fit
+    // that ranks the degree (test parts never take part) and the fit on all training data
+    // whose numbers the cell reports; the cell is done when both are (mergeValidation). Only
+    // the current leader of each group keeps its model, so a wide sweep never holds every
+    // fitted model at once.
     // Largest first, so that the sweep does not end on one long cell while the other
     // workers idle; the result keeps the documented order. The same estimates weigh the
     // progress.

@@ -19,11 +19,13 @@ namespace {
 // MAT-file level 5 (MathWorks, "MAT-File Format", 2023): data types and array classes.
 constexpr std::uint32_t miINT8 = 1;
 constexpr std::uint32_t miINT32 = 5;
+constexpr std::uint32_t miUINT32 = 6;
 constexpr std::uint32_t miMATRIX = 14;
 constexpr std::uint32_t miCOMPRESSED = 15;
 constexpr std::uint32_t mxCELL = 1;
 constexpr std::uint32_t mxSTRUCT = 2;
 constexpr std::uint32_t mxSPARSE = 5;
+constexpr std::uint32_t mxOPAQUE = 17;
 
 struct Tag {
     std::uint32_t type = 0;
@@ -65,25 +67,49 @@ public:
 
     /// Checks one miMATRIX element's content [begin, end): its declared element counts must
     /// fit in the bytes it has, recursively for cells and structs.
+    ///
+    /// libmatio does not follow an array's tags to find its parts: it takes the flags from
+    /// bytes 0–15, the dimensions' tag from byte 16, and the name's tag right after the
+    /// dimensions, whatever sizes those tags claim. A walk that followed the tags could
+    /// check one layout while matio reads another (a fuzz finding: a flags tag claiming 11
+    /// bytes hid a struct's 1.4 GB field-name table from this walk). So an array must have
+    /// the one layout every writer (MATLAB, Octave, SciPy, matio) produces, where following
+    /// the tags and reading at fixed places agree; any other is refused as damaged.
     void matrix(std::size_t begin, std::size_t end, int depth) const {
         if (depth > kMaxDepth)
             fail("arrays nested deeper than " + std::to_string(kMaxDepth));
-        if (begin == end)
-            return; // an empty matrix (allowed by the format)
-        const Tag flags = tagAt(begin, end);
-        if (flags.size < 8)
+        if (begin == end) {
+            if (depth == 0) // matio would take the next variable's bytes as this one's header
+                fail("a variable without content");
+            return; // an empty cell element (matio skips it)
+        }
+        if ((end - begin) % 8 != 0)
+            fail("an array whose size is not a multiple of 8 bytes");
+        if (begin + 16 > end)
             fail("an array without its flags");
-        const std::uint32_t cls = u32(flags.data) & 0xffu;
-        const std::uint32_t nzmax = u32(flags.data + 4);
-        const Tag dims = tagAt(flags.next, end);
+        // matio takes miINT32 as well as miUINT32 for the flags of a top-level variable.
+        const std::uint32_t flagsType = u32(begin);
+        if ((flagsType != miUINT32 && flagsType != miINT32) || u32(begin + 4) != 8)
+            fail("an array's flags are not 8 bytes of miUINT32");
+        const std::uint32_t cls = u32(begin + 8) & 0xffu;
+        const std::uint32_t nzmax = u32(begin + 12);
+        if (cls == mxOPAQUE)
+            return; // MATLAB objects: matio reads no sizes from them
+        const Tag dims = tagAt(begin + 16, end);
+        if (u32(begin + 16) != miINT32 || dims.size % 4 != 0)
+            fail("an array's dimensions are not miINT32");
         std::uint64_t count = 1;
         for (std::uint64_t i = 0; i + 4 <= dims.size; i += 4) {
             const auto d = static_cast<std::int32_t>(u32(dims.data + std::size_t(i)));
             if (d < 0)
                 fail("an array with a negative dimension");
-            count = count > (std::uint64_t(1) << 40) ? count : count * std::uint64_t(d);
+            // Saturates rather than wraps: [2^20, 2^20, 2^24] must not come out as 0.
+            count = d != 0 && count > kCountCap / std::uint64_t(d) ? kCountCap + 1
+                                                                   : count * std::uint64_t(d);
         }
         const Tag name = tagAt(dims.next, end);
+        if (name.type != miINT8)
+            fail("an array's name is not miINT8");
         const std::size_t rest = name.next;
         const std::uint64_t left = end - rest;
         if (cls == mxCELL) {
@@ -103,10 +129,13 @@ public:
                 return; // matio reads no fields ("Error getting fieldname size")
             const std::uint32_t length = u32(rest + 4);
             const Tag names = tagAt(rest + 8, end);
+            // matio reads whole names only and pads what it read: a table that is not a
+            // whole number of names would leave matio and this walk at different places.
+            if (names.type != miINT8 || (length > 0 && names.size % length != 0))
+                fail("a struct's field names are not whole miINT8 names");
             const std::uint64_t fields = length > 0 ? names.size / length : 0;
-            const std::uint64_t all = fields > 0 && count > (std::uint64_t(1) << 40) / fields
-                                          ? (std::uint64_t(1) << 40)
-                                          : count * fields;
+            const std::uint64_t all =
+                fields > 0 && count > kCountCap / fields ? kCountCap + 1 : count * fields;
             if (all > (end - names.next) / 8)
                 fail(tooMany(all, end - names.next));
             std::size_t at = names.next;
@@ -140,6 +169,8 @@ public:
 
 private:
     static constexpr int kMaxDepth = 32;
+    /// Element counts are weighed up to this; any larger one cannot fit a file this reads.
+    static constexpr std::uint64_t kCountCap = std::uint64_t(1) << 40;
 
     static std::string tooMany(std::uint64_t count, std::uint64_t bytes) {
         return "an array declares " + std::to_string(count) + " elements in " +
@@ -222,7 +253,6 @@ void checkMatStructure(const std::filesystem::path& file, std::size_t inflateLim
         }
         at = t.next;
     }
-    (void)miINT8;
 }
 
 } // namespace koopman::detail

@@ -10,6 +10,9 @@
 #include <matio.h>
 
 #include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 
 namespace fs = std::filesystem;
 using koopman::RunRole;
@@ -90,6 +93,18 @@ fs::path matFile(const QTemporaryDir& dir, const char* name,
     write(mat);
     Mat_Close(mat);
     return file;
+}
+
+std::string readBytes(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+
+/// The little-endian 32-bit word at `at` (the files these tests write are little-endian).
+std::uint32_t bytesAsWord(const std::string& bytes, std::size_t at) {
+    std::uint32_t v = 0;
+    std::memcpy(&v, bytes.data() + at, 4);
+    return v;
 }
 
 } // namespace
@@ -301,6 +316,8 @@ private slots:
         // nothing in the structure check. The reader named every element before reading one
         // (50 s and gigabytes for 1e8); this file declares 2^31 - 1, which that reader could
         // not even hold. Elements are read one at a time now: the first one has no 't'.
+        // (The file has the canonical layout the structure check asks for: its field-name
+        // length was first written long, which the check refuses by itself now.)
         const fs::path file =
             kwtest::dataDir() / "bad" / "fuzz" / "mat" / "struct-array-of-2e9-without-fields.mat";
         const QString m = kwtest::inputErrorOf([&] { (void)koopman::loadSession(file); });
@@ -311,13 +328,55 @@ private slots:
 
     void aStructWhoseFieldsMatioCouldNotReadIsRefused() {
         // fuzz_mat: a cell whose struct claims 253,955 fields, left by libmatio without names
-        // or data; its own field lookup crashed on it (SIGSEGV in release builds).
+        // or data; its own field lookup crashed on it (SIGSEGV in release builds). Its
+        // dimensions' tag is not where matio reads it, so the structure check refuses it now,
+        // before matio.
         const fs::path file =
             kwtest::dataDir() / "bad" / "fuzz" / "mat" / "cell-struct-with-unread-fields.mat";
         const QString m = kwtest::inputErrorOf([&] { (void)koopman::loadSession(file); });
         QVERIFY2(m.contains("cell-struct-with-unread-fields.mat") &&
-                     m.contains("element 1 (train{1}): its 253955 fields could not be read"),
+                     m.contains("an array's dimensions are not miINT32: the file is damaged"),
                  qPrintable(m));
+    }
+
+    void anArrayIsCheckedWhereMatioReadsIt() {
+        // fuzz_mat in CI: a struct's flags tag claims 11 bytes. Following the tags, the
+        // structure check saw no field names; matio reads the flags as 8 bytes whatever the
+        // tag says, found a 1.4 GB field-name table and touched it (2.2 GB resident under
+        // ASan). An array must have the layout every writer produces now.
+        const fs::path file = kwtest::dataDir() / "bad" / "fuzz" / "mat" /
+                              "struct-names-behind-an-11-byte-flags-tag.mat";
+        const QString m = kwtest::inputErrorOf([&] { (void)koopman::loadSession(file); });
+        QVERIFY2(m.contains("struct-names-behind-an-11-byte-flags-tag.mat") &&
+                     m.contains("an array's flags are not 8 bytes of miUINT32: the file is damaged"),
+                 qPrintable(m));
+        // Each part of that layout, broken one at a time in a well-formed file, is refused.
+        QTemporaryDir dir;
+        const fs::path good = matFile(dir, "layout.mat", [](mat_t* mat) {
+            writeCellArray(mat, "train", {trial(10, 1.0)});
+            writeStructArray(mat, "val", {trial(10, 2.0)});
+        });
+        QCOMPARE(int(koopman::loadSession(good).runs.size()), 2);
+        const std::string bytes = readBytes(good);
+        // train: its tag at 128; the flags' tag at 136, the dimensions' tag at 152.
+        const struct {
+            std::size_t at;
+            std::uint32_t value;
+            const char* message;
+        } breaks[] = {
+            {140, 11, "an array's flags are not 8 bytes of miUINT32"},
+            {152, 6, "an array's dimensions are not miINT32"},
+            {156, 6, "an array's dimensions are not miINT32"},
+            {132, std::uint32_t(bytesAsWord(bytes, 132) + 4), "not a multiple of 8 bytes"},
+        };
+        for (const auto& b : breaks) {
+            std::string broken = bytes;
+            std::memcpy(broken.data() + b.at, &b.value, 4);
+            const fs::path file = fs::path(dir.path().toStdString()) / "broken.mat";
+            kwtest::writeText(file, broken);
+            const QString e = kwtest::inputErrorOf([&] { (void)koopman::loadSession(file); });
+            QVERIFY2(e.contains(b.message), qPrintable(e + "  [expected: " + b.message + "]"));
+        }
     }
 
     void withoutALevelFiveHeaderIsRefusedBeforeMatio() {

@@ -25,6 +25,7 @@ constexpr std::uint32_t miCOMPRESSED = 15;
 constexpr std::uint32_t mxCELL = 1;
 constexpr std::uint32_t mxSTRUCT = 2;
 constexpr std::uint32_t mxSPARSE = 5;
+constexpr std::uint32_t mxFUNCTION = 16;
 constexpr std::uint32_t mxOPAQUE = 17;
 
 struct Tag {
@@ -93,8 +94,17 @@ public:
             fail("an array's flags are not 8 bytes of miUINT32");
         const std::uint32_t cls = u32(begin + 8) & 0xffu;
         const std::uint32_t nzmax = u32(begin + 12);
-        if (cls == mxOPAQUE)
-            return; // MATLAB objects: matio reads no sizes from them
+        if (cls == mxOPAQUE && u32(begin + 16) != miINT32) {
+            // A MATLAB object has no dimensions: matio reads its name at byte 16 when it is
+            // compressed, at byte 24 (after an 8-byte "dimensions" tag of rank 0) when not.
+            // Each name it may read is sized from its tag (a fuzz input declared 4.2 GB and
+            // had matio touch them): each must fit.
+            if (tagAt(begin + 16, end).type != miINT8)
+                fail("an object's name is not miINT8");
+            if (begin + 32 <= end && u32(begin + 24) == miINT8)
+                (void)tagAt(begin + 24, end);
+            return; // matio reads nothing else of an object
+        }
         const Tag dims = tagAt(begin + 16, end);
         if (u32(begin + 16) != miINT32 || dims.size % 4 != 0)
             fail("an array's dimensions are not miINT32");
@@ -110,6 +120,8 @@ public:
         const Tag name = tagAt(dims.next, end);
         if (name.type != miINT8)
             fail("an array's name is not miINT8");
+        if (cls == mxOPAQUE)
+            return; // stored with dimensions: matio reads them and the name, nothing else
         const std::size_t rest = name.next;
         const std::uint64_t left = end - rest;
         if (cls == mxCELL) {
@@ -152,6 +164,17 @@ public:
         } else if (count > 0) {
             fail(tooMany(count, 0));
         }
+    }
+
+    /// Refuses a variable stored uncompressed that is a function handle: libmatio 1.5 reads
+    /// such a handle's parts as variables of their own, frees them with free() and not
+    /// Mat_VarFree (leaks found by fuzz_mat), and reads data through them that this walk
+    /// does not weigh. MATLAB's default (-v7) compresses every variable; matio does not
+    /// look inside a compressed handle.
+    void refuseUncompressedHandle(std::size_t begin) const {
+        if ((u32(begin + 8) & 0xffu) == mxFUNCTION)
+            fail("a MATLAB function handle saved uncompressed (-v6), which libmatio cannot "
+                 "read safely; save the file with -v7, or without the handle");
     }
 
     /// One element inside a cell or struct: an miMATRIX; returns where the next one starts.
@@ -250,6 +273,7 @@ void checkMatStructure(const std::filesystem::path& file, std::size_t inflateLim
             }
         } else if (t.type == miMATRIX) {
             top.matrix(t.data, std::size_t(t.data + t.size), 0);
+            top.refuseUncompressedHandle(t.data);
         }
         at = t.next;
     }

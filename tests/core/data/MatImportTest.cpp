@@ -379,6 +379,32 @@ private slots:
         }
     }
 
+    void anUncompressedFunctionHandleIsRefusedBeforeMatio() {
+        // fuzz_mat: a v6 file whose first variable is a function handle of two structs.
+        // libmatio 1.5 reads the parts as variables, then frees them with free(): a leak on
+        // every load. Refused by the structure check, naming what to do instead.
+        const fs::path file =
+            kwtest::dataDir() / "bad" / "fuzz" / "mat" / "uncompressed-function-handle.mat";
+        const QString m = kwtest::inputErrorOf([&] { (void)koopman::loadSession(file); });
+        QVERIFY2(m.contains("uncompressed-function-handle.mat") &&
+                     m.contains("function handle saved uncompressed (-v6)") &&
+                     m.contains("save the file with -v7"),
+                 qPrintable(m));
+    }
+
+    void anObjectsNameMustFitTheFile() {
+        // fuzz_mat: a v6 MATLAB object (class 17) whose name declares 4.2 GB. The structure
+        // check skipped objects; matio reserved the name and touched it (4.1 GB resident,
+        // 14.5 s in a release build).
+        const fs::path file =
+            kwtest::dataDir() / "bad" / "fuzz" / "mat" / "object-with-a-4gb-name.mat";
+        const QString m = kwtest::inputErrorOf([&] { (void)koopman::loadSession(file); });
+        QVERIFY2(m.contains("object-with-a-4gb-name.mat") &&
+                     m.contains("a data element claims 4227858437 bytes") &&
+                     m.contains("the file is damaged"),
+                 qPrintable(m));
+    }
+
     void withoutALevelFiveHeaderIsRefusedBeforeMatio() {
         // fuzz_mat in CI: a 3.6 KB file whose header text was lost. libmatio tried it as a v4
         // file and touched 1.9 GB for 1.7 s; it is refused at once now.

@@ -43,6 +43,7 @@ class VirtualRigThread;
 namespace kw {
 
 class ControlTab;
+class ModelChooser;
 class ElidedLabel;
 class LiveRunPlots;
 class ModelOverlay;
@@ -83,7 +84,10 @@ signals:
     void message(const QString& line);
 
 private:
-    void buildUi();
+    void buildUi(); ///< SerialPanelLayout.cpp, with the two pages below
+    QWidget* buildRigPage(QWidget* parent);
+    /// The Excitation page; `chooser` receives its ModelChooser (the model over the outputs).
+    QWidget* buildExcitationPage(QWidget* parent, ModelChooser** chooser);
     void toggleConnection();
     void connectTo(const QString& path);
     /// Records `plan`: an excitation (the Excitation page's) or a control run (ControlTab's).

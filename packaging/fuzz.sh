@@ -2,8 +2,9 @@
 # Fuzzes every reader of outside bytes (tests/fuzz) for a bounded time each:
 #   bash packaging/fuzz.sh [SECONDS_PER_TARGET]   explore: random seeds, for a time (default 60)
 #   bash packaging/fuzz.sh --ci                   CI: seed 1 and a fixed number of inputs per
-#                                                 target (about 30–60 s each), so CI replays
-#                                                 exactly the run that was seen to pass
+#                                                 target (about 30–60 s each): a bounded time,
+#                                                 not a bit-identical run (two runs of one
+#                                                 build differ in the inputs they find)
 # Builds the core-only clang preset `fuzz` (ASan + UBSan + libFuzzer), then runs each target
 # on a scratch copy of its committed seed corpus (tests/fuzz/corpus/<name>/), so the
 # committed corpus stays small and reviewed. A crash, sanitizer report, leak or hang

@@ -6,7 +6,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -23,12 +22,7 @@ inline const std::filesystem::path& scratch() {
         std::filesystem::path base = std::filesystem::exists("/dev/shm", ec)
                                          ? std::filesystem::path("/dev/shm")
                                          : std::filesystem::temp_directory_path();
-        // The pid is written with a fixed width: a path one digit longer makes every error
-        // message one byte longer, other string code runs, coverage differs, and a seeded
-        // run (fuzz.sh --ci) would not be the run seen to pass on another machine.
-        char pid[16];
-        std::snprintf(pid, sizeof pid, "%010d", int(::getpid()));
-        auto d = base / (std::string("kw-fuzz-") + pid);
+        auto d = base / ("kw-fuzz-" + std::to_string(::getpid()));
         std::filesystem::create_directories(d);
         return d;
     }();

@@ -77,6 +77,10 @@ SerialPanel::SerialPanel(QWidget* parent) : QWidget(parent) {
     checkTarget();
 }
 
+int SerialPanel::heightForWidth(int) const {
+    return minimumSizeHint().height();
+}
+
 // recorderThread_ aborts a run in progress ("closed": SAFE sent, the run kept incomplete) and
 // joins its thread; the panel only stops listening first. A rig started here goes after it.
 SerialPanel::~SerialPanel() {

@@ -55,6 +55,13 @@ public:
     explicit SerialPanel(QWidget* parent = nullptr);
     ~SerialPanel() override;
 
+    /// The dock's scroll area sizes a panel holding word-wrapped labels by heightForWidth,
+    /// which QLayout answers from preferred heights (every page's, the Control page's
+    /// 321 px among them): at 1366x768 the panel grew to 496 px in a 412 px dock as soon as
+    /// the status line had text, and the live plots scrolled off. Its minimum is all it
+    /// needs; the pages share what the dock has beyond it.
+    [[nodiscard]] int heightForWidth(int width) const override;
+
     /// The session folder new runs go to (the main window passes the open session's folder).
     void setSessionFolder(const QString& folder);
     /// The plugins a saved model chosen for the live overlay is rebuilt with.

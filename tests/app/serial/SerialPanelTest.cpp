@@ -24,6 +24,7 @@
 #include <QLineEdit>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QScrollBar>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QStandardPaths>
@@ -419,6 +420,18 @@ private slots:
                  qPrintable(QStringLiteral("panel %1 px in a %2 px dock")
                                 .arg(panel->height())
                                 .arg(viewport.height())));
+        // Once the status line has text (a word-wrapped label: the layout then answers the
+        // scroll area's heightForWidth from preferred heights), the panel still fits: it
+        // grew to 496 px in a 412 px dock under Xvfb before.
+        auto* status = panel->findChild<QLabel*>(QStringLiteral("serialStatus"));
+        QVERIFY(status);
+        status->setText(QStringLiteral("Connected to /dev/pts/0."));
+        QTest::qWait(50);
+        QVERIFY2(panel->height() <= scroll->viewport()->height() &&
+                     !scroll->verticalScrollBar()->isVisible(),
+                 qPrintable(QStringLiteral("with a status line: panel %1 px in a %2 px dock")
+                                .arg(panel->height())
+                                .arg(scroll->viewport()->height())));
         // Start shows the live page: its plots are on screen with the buttons above them.
         auto* pages = panel->findChild<QTabWidget*>(QStringLiteral("serialPages"));
         pages->setCurrentIndex(pages->count() - 1);

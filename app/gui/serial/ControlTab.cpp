@@ -98,7 +98,7 @@ ControlTab::~ControlTab() = default;
 
 void ControlTab::buildUi() {
     // The setup scrolls in its own area so that the buttons, the result and the plot stay on
-    // screen in a laptop's dock (1366×768: about 280 px of page height).
+    // screen in a laptop's dock (1366×768: about 250 px of page height).
     auto* page = new QVBoxLayout(this);
     page->setContentsMargins(0, 0, 0, 0);
     page->setSpacing(2);

@@ -92,6 +92,9 @@ public:
         const std::uint32_t flagsType = u32(begin);
         if ((flagsType != miUINT32 && flagsType != miINT32) || u32(begin + 4) != 8)
             fail("an array's flags are not 8 bytes of miUINT32");
+        // Every class has an 8-byte tag after its flags (an object's name, or dimensions).
+        if (begin + 24 > end)
+            fail("an array without its dimensions");
         const std::uint32_t cls = u32(begin + 8) & 0xffu;
         const std::uint32_t nzmax = u32(begin + 12);
         if (cls == mxOPAQUE && u32(begin + 16) != miINT32) {

@@ -369,6 +369,17 @@ private slots:
             {156, 6, "an array's dimensions are not miINT32"},
             {132, std::uint32_t(bytesAsWord(bytes, 132) + 4), "not a multiple of 8 bytes"},
         };
+        {
+            // An object of nothing but its flags, the file's last bytes: refused before
+            // anything past them is read.
+            std::string flagsOnly = bytes.substr(0, 128);
+            for (std::uint32_t w : {14u, 16u, 6u, 8u, 17u, 0u})
+                flagsOnly.append(reinterpret_cast<const char*>(&w), 4);
+            const fs::path file = fs::path(dir.path().toStdString()) / "flags-only.mat";
+            kwtest::writeText(file, flagsOnly);
+            const QString e = kwtest::inputErrorOf([&] { (void)koopman::loadSession(file); });
+            QVERIFY2(e.contains("an array without its dimensions"), qPrintable(e));
+        }
         for (const auto& b : breaks) {
             std::string broken = bytes;
             std::memcpy(broken.data() + b.at, &b.value, 4);

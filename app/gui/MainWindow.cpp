@@ -126,7 +126,9 @@ MainWindow::MainWindow(PluginRegistry& registry, QWidget* parent)
     connect(serial, &SerialPanel::message, log_, &LogPanel::info);
     connect(serial, &SerialPanel::runRecorded, this, [this](const QString& folder, const QString& run, bool complete) {
         log_->info(tr("run %1 recorded (%2)").arg(run, complete ? tr("complete") : tr("incomplete")));
+        reloadingRecordedRun_ = true;
         openPath(folder); // reload the session with its new run
+        reloadingRecordedRun_ = false;
     });
     connect(session_, &SessionPanel::sessionChanged, serial, [this, serial] {
         const QFileInfo source(session_->sourcePath());
@@ -436,9 +438,14 @@ void MainWindow::onSessionOpened() {
     // its traces, the sweep figures and the analysis. The result rows stay, each naming its
     // session, and draw on their own session when selected again.
     ++sessionEpoch_;
-    results_->view()->clearSelection();
     plots_->clear();
     analysis_->reset();
+    // Except after a recording: the fit the run was watched or controlled with stays
+    // selected, and chosen in the Serial panel, for the next run.
+    if (reloadingRecordedRun_ && results_->selected())
+        results_->redrawSelection();
+    else
+        results_->view()->clearSelection();
 }
 
 bool MainWindow::refuseWhileBusy(const QString& what) {

@@ -128,6 +128,7 @@ private:
     SerialPanel* serial_ = nullptr;
     ResultSource jobSource_;   ///< the session the running job works on
     quint64 sessionEpoch_ = 0; ///< counts the sessions opened
+    bool reloadingRecordedRun_ = false; ///< the session opening is the one a run was recorded into
     quint64 jobEpoch_ = 0;     ///< sessionEpoch_ when the running job started
     int sweepTotal_ = 0;       ///< the running sweep's cell count, once its progress says
     bool jobCancelled_ = false;

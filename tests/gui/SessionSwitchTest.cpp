@@ -20,6 +20,7 @@
 
 #ifdef KW_HAVE_SERIAL
 #include "RigHarness.h"
+#include "gui/serial/ModelChooser.h"
 #include "gui/serial/SerialPanel.h"
 
 #include <QDoubleSpinBox>
@@ -27,6 +28,8 @@
 #endif
 
 #include <QComboBox>
+#include <QDir>
+#include <QFile>
 #include <QProgressBar>
 #include <QSignalSpy>
 #include <QSpinBox>
@@ -322,6 +325,50 @@ private slots:
         reply = QMessageBox::Discard;
         QVERIFY(other.close());
         QTRY_VERIFY_WITH_TIMEOUT(!panel->isRecording(), 10000); // ended (incomplete), rig SAFE
+#else
+        QSKIP("built without the serial panel");
+#endif
+    }
+
+    // A run recorded into the open session reloads it; the fit chosen in the Control tab stays
+    // selected and chosen for the next run. Opening another session still forgets it.
+    void aRecordedRunKeepsTheSelectedFitChosen() {
+#ifdef KW_HAVE_SERIAL
+        QTemporaryDir dir;
+        const QString folder = dir.filePath(QStringLiteral("demo"));
+        QVERIFY(QDir().mkpath(folder + QStringLiteral("/runs")));
+        for (const QString& file : {QStringLiteral("session.json"), QStringLiteral("runs/train-01.csv"),
+                                    QStringLiteral("runs/test-01.csv")})
+            QVERIFY(QFile::copy(demo() + QLatin1Char('/') + file, folder + QLatin1Char('/') + file));
+        QVERIFY(window_->openPath(folder));
+        setFit(QStringLiteral("linear"), QStringLiteral("monomial"), 2);
+        window_->runFit();
+        QVERIFY(waitForJob());
+        QVERIFY(waitForTraces());
+        kw::ResultsPanel* results = window_->resultsPanel();
+        const kw::ResultEntry* fitted = results->selected();
+        QVERIFY(fitted);
+        auto* panel = window_->findChild<kw::SerialPanel*>(QStringLiteral("serialPanel"));
+        QVERIFY(panel);
+        auto* control = panel->findChild<QComboBox*>(QStringLiteral("controlModel"));
+        QVERIFY(control);
+        const int entry = control->findData(kw::ModelChooser::kFitted);
+        QVERIFY(entry >= 0);
+        control->setCurrentIndex(entry);
+        emit control->activated(entry);
+
+        // What the panel sends when a run is written into the session's folder.
+        emit panel->runRecorded(folder, QStringLiteral("ctl-01"), true);
+        QCOMPARE(results->selected(), fitted);
+        QCOMPARE(control->currentData().toString(), kw::ModelChooser::kFitted);
+        QVERIFY(control->currentText().startsWith(QStringLiteral("Selected fit: linear monomial")));
+        QVERIFY(waitForTraces()); // drawn again after the reload cleared the plots
+        QVERIFY(window_->plotsPanel()->tracePlot()->graphCount() > 0);
+
+        QVERIFY(window_->openPath(pendulum()));
+        QVERIFY(!results->selected());
+        QCOMPARE(control->currentData().toString(), QString()); // "None"
+        QCOMPARE(control->findData(kw::ModelChooser::kFitted), -1);
 #else
         QSKIP("built without the serial panel");
 #endif

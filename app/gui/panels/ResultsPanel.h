@@ -92,6 +92,9 @@ public:
     /// Selects the sweep cell with the lowest validation NRMSE among the best degrees;
     /// false when no cell of the last sweep validated.
     bool selectBestSweepCell();
+    /// Tells the panels that draw the selection to draw it again: they were cleared, the
+    /// selection was kept (a session reloaded with a run just recorded).
+    void redrawSelection() { emit selectionChanged(); }
 
     /// The table as a workspace saves it: {"rows": [{"fit": fit --json, "config": …} or
     /// {"cell": i}, …], "sweep": the sweep's results.json or null, "selected": the selected

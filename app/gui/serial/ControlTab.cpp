@@ -195,6 +195,7 @@ void ControlTab::buildUi() {
     field(5, 1, tr("Run"), run_);
     grid->addWidget(new QLabel(tr("Session"), this), 6, 0);
     grid->addWidget(session_, 6, 1, 1, 3);
+    grid->setRowStretch(7, 1); // room left over goes below the rows, not between them
     grid->setColumnStretch(1, 1);
     grid->setColumnStretch(3, 1);
     setupArea->setWidget(setup);
@@ -226,11 +227,14 @@ void ControlTab::buildUi() {
     problemLabel_->setObjectName(QStringLiteral("controlProblem"));
     result_ = new ElidedLabel(2, this);
     result_->setObjectName(QStringLiteral("controlResult"));
-    result_->setFullText(tr("No control run yet."));
     page->addWidget(problemLabel_);
     page->addWidget(result_);
     plot_ = new ControlPlot(this);
     page->addWidget(plot_, 3);
+    // Hidden until the first run: an empty plot and "no run yet" would take the room the
+    // setup needs to show all its rows at once in a laptop's dock.
+    plot_->setVisible(false);
+    result_->setVisible(false);
 
     connect(chooser_, &ModelChooser::modelChanged, this, &ControlTab::loadModel);
     connect(chooser_, &ModelChooser::horizonChanged, this, &ControlTab::check);
@@ -548,6 +552,8 @@ void ControlTab::start() {
     for (const auto& c : model_->outputs)
         names << QString::fromStdString(c.name);
     const double ts = samplePeriod();
+    plot_->setVisible(true);
+    result_->setVisible(true);
     plot_->startRun(
         names, rig_.outputs.empty() ? QString() : QString::fromStdString(rig_.outputs.front().unit),
         reference_.values, ts, std::lround(plan.duration / ts));

@@ -11,6 +11,7 @@
 #include "GuiFixture.h"
 #include "RigHarness.h"
 
+#include "gui/serial/ControlPlot.h"
 #include "gui/serial/ControlTab.h"
 #include "gui/serial/ModelChooser.h"
 #include "gui/serial/SerialPanel.h"
@@ -147,6 +148,8 @@ private slots:
         // While it runs the setup is read-only and gives its room to the plot; back after.
         auto* setup = tab->findChild<QWidget*>(QStringLiteral("controlSetup"));
         QVERIFY(setup && !setup->isVisible());
+        for (const char* name : {"controlPlot", "controlResult"})
+            QVERIFY2(tab->findChild<QWidget*>(QLatin1String(name))->isVisible(), name);
         QTRY_COMPARE_WITH_TIMEOUT(recorded.count(), 2, 20000);
         QTRY_VERIFY_WITH_TIMEOUT(setup->isVisible(), 2000);
         QCOMPARE(recorded.at(1).at(0).toString(), controlFolder);
@@ -373,17 +376,30 @@ private slots:
             const QRect at(w->mapTo(scroll->viewport(), QPoint(0, 0)), w->size());
             return w->isVisible() && viewport.contains(at);
         };
+        // Before a run there is nothing to plot: the setup has the room, every row shown.
         auto* plot = tab->findChild<QCustomPlot*>(QStringLiteral("controlPlot"));
-        QVERIFY2(onScreen(plot) && plot->height() >= 70,
-                 qPrintable(QStringLiteral("plot %1 px high").arg(plot->height())));
+        QVERIFY(plot && !plot->isVisible());
+        auto* setup = tab->findChild<QScrollArea*>(QStringLiteral("controlSetup"));
+        QVERIFY2(onScreen(setup) && setup->widget()->height() <= setup->viewport()->height(),
+                 qPrintable(QStringLiteral("setup %1 px of %2 shown")
+                                .arg(setup->viewport()->height())
+                                .arg(setup->widget()->height())));
         for (const char* name : {"controlStart", "controlStop"}) {
             auto* b = tab->findChild<QPushButton*>(QLatin1String(name));
             QVERIFY2(onScreen(b) && b->width() >= b->minimumSizeHint().width(), name);
         }
-        for (const char* name : {"controlProblem", "controlResult"})
-            QVERIFY2(onScreen(tab->findChild<QLabel*>(QLatin1String(name))), name);
-        auto* setup = tab->findChild<QScrollArea*>(QStringLiteral("controlSetup"));
-        QVERIFY2(onScreen(setup) && setup->height() >= 60,
+        QVERIFY(onScreen(tab->findChild<QLabel*>(QStringLiteral("controlProblem"))));
+        // With a run's plot shown (as after a run) the plot and the setup share the page.
+        auto* area = tab->findChild<kw::ControlPlot*>();
+        QVERIFY(area);
+        area->setVisible(true);
+        auto* result = tab->findChild<QLabel*>(QStringLiteral("controlResult"));
+        result->setVisible(true);
+        QTest::qWait(50);
+        QVERIFY(onScreen(result));
+        QVERIFY2(onScreen(plot) && plot->height() >= 70,
+                 qPrintable(QStringLiteral("plot %1 px high").arg(plot->height())));
+        QVERIFY2(onScreen(setup) && setup->height() >= 56,
                  qPrintable(QString::number(setup->height())));
         // Scrolling the setup with the wheel over a weight does not change it (unfocused).
         auto* q = tab->findChild<QDoubleSpinBox*>(QStringLiteral("controlQ"));

@@ -21,20 +21,13 @@
 #include <QDir>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
-#include <QFont>
-#include <QFontMetrics>
-#include <QGridLayout>
-#include <QGroupBox>
-#include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSettings>
-#include <QShortcut>
 #include <QSpinBox>
 #include <QStandardPaths>
 #include <QTabWidget>
-#include <QVBoxLayout>
 #include <qcustomplot.h>
 
 #include <climits>

@@ -311,46 +311,55 @@ private slots:
             QCOMPARE(int(koopman::loadSession(seeds / seed).runs.size()), 3);
     }
 
-    void aStructArrayWithoutFieldsFailsAtItsFirstElement() {
-        // fuzz_mat in CI: a struct array declaring millions of elements and no fields weighs
-        // nothing in the structure check. The reader named every element before reading one
-        // (50 s and gigabytes for 1e8); this file declares 2^31 - 1, which that reader could
-        // not even hold. Elements are read one at a time now: the first one has no 't'.
-        // (The file has the canonical layout the structure check asks for: its field-name
-        // length was first written long, which the check refuses by itself now.)
-        const fs::path file =
-            kwtest::dataDir() / "bad" / "fuzz" / "mat" / "struct-array-of-2e9-without-fields.mat";
-        const QString m = kwtest::inputErrorOf([&] { (void)koopman::loadSession(file); });
-        QVERIFY2(m.contains("struct-array-of-2e9-without-fields.mat") &&
-                     m.contains("element 1 (train(1)): no field 't'"),
-                 qPrintable(m));
+    // What fuzz_mat found, each a file in tests/data/bad/fuzz/mat/: refused with a message
+    // naming the file and what is wrong, before libmatio reads what would hurt.
+    void aFuzzFindingIsRefusedNamingTheFile_data() {
+        QTest::addColumn<QString>("file");
+        QTest::addColumn<QStringList>("expected");
+        // A struct array declaring 2^31 - 1 elements and no fields weighs nothing in the
+        // structure check. The reader named every element before reading one (50 s and
+        // gigabytes for 1e8); elements are read one at a time now: the first has no 't'.
+        // (Its field-name length was first written long, which the check refuses by itself
+        // now: the file was rewritten in the canonical layout to reach the reader.)
+        QTest::newRow("struct array of 2e9 without fields")
+            << "struct-array-of-2e9-without-fields.mat"
+            << QStringList{"element 1 (train(1)): no field 't'"};
+        // A cell whose struct claims 253,955 fields, left by libmatio without names or data;
+        // its own field lookup crashed on it (SIGSEGV in release builds). Its dimensions' tag
+        // is not where matio reads it.
+        QTest::newRow("cell struct with unread fields")
+            << "cell-struct-with-unread-fields.mat"
+            << QStringList{"an array's dimensions are not miINT32: the file is damaged"};
+        // A struct's flags tag claims 11 bytes. Following the tags, the check saw no field
+        // names; matio reads the flags as 8 bytes whatever the tag says, found a 1.4 GB
+        // field-name table and touched it (2.2 GB resident under ASan).
+        QTest::newRow("struct names behind an 11-byte flags tag")
+            << "struct-names-behind-an-11-byte-flags-tag.mat"
+            << QStringList{"an array's flags are not 8 bytes of miUINT32: the file is damaged"};
+        // A v6 file whose first variable is a function handle of two structs. libmatio 1.5
+        // reads the parts as variables, then frees them with free(): a leak on every load.
+        QTest::newRow("uncompressed function handle")
+            << "uncompressed-function-handle.mat"
+            << QStringList{"function handle saved uncompressed (-v6)", "save the file with -v7"};
+        // A v6 MATLAB object (class 17) whose name declares 4.2 GB. The check skipped objects;
+        // matio reserved the name and touched it (4.1 GB resident, 14.5 s in a release build).
+        QTest::newRow("object with a 4 GB name")
+            << "object-with-a-4gb-name.mat"
+            << QStringList{"a data element claims 4227858437 bytes", "the file is damaged"};
     }
-
-    void aStructWhoseFieldsMatioCouldNotReadIsRefused() {
-        // fuzz_mat: a cell whose struct claims 253,955 fields, left by libmatio without names
-        // or data; its own field lookup crashed on it (SIGSEGV in release builds). Its
-        // dimensions' tag is not where matio reads it, so the structure check refuses it now,
-        // before matio.
-        const fs::path file =
-            kwtest::dataDir() / "bad" / "fuzz" / "mat" / "cell-struct-with-unread-fields.mat";
-        const QString m = kwtest::inputErrorOf([&] { (void)koopman::loadSession(file); });
-        QVERIFY2(m.contains("cell-struct-with-unread-fields.mat") &&
-                     m.contains("an array's dimensions are not miINT32: the file is damaged"),
-                 qPrintable(m));
+    void aFuzzFindingIsRefusedNamingTheFile() {
+        QFETCH(QString, file);
+        QFETCH(QStringList, expected);
+        const fs::path path = kwtest::dataDir() / "bad" / "fuzz" / "mat" / file.toStdString();
+        const QString m = kwtest::inputErrorOf([&] { (void)koopman::loadSession(path); });
+        QVERIFY2(m.contains(file), qPrintable(m));
+        for (const QString& part : expected)
+            QVERIFY2(m.contains(part), qPrintable(m + "  [expected: " + part + "]"));
     }
 
     void anArrayIsCheckedWhereMatioReadsIt() {
-        // fuzz_mat in CI: a struct's flags tag claims 11 bytes. Following the tags, the
-        // structure check saw no field names; matio reads the flags as 8 bytes whatever the
-        // tag says, found a 1.4 GB field-name table and touched it (2.2 GB resident under
-        // ASan). An array must have the layout every writer produces now.
-        const fs::path file = kwtest::dataDir() / "bad" / "fuzz" / "mat" /
-                              "struct-names-behind-an-11-byte-flags-tag.mat";
-        const QString m = kwtest::inputErrorOf([&] { (void)koopman::loadSession(file); });
-        QVERIFY2(m.contains("struct-names-behind-an-11-byte-flags-tag.mat") &&
-                     m.contains("an array's flags are not 8 bytes of miUINT32: the file is damaged"),
-                 qPrintable(m));
-        // Each part of that layout, broken one at a time in a well-formed file, is refused.
+        // An array must have the layout every writer produces (the 11-byte flags tag above):
+        // each part of it, broken one at a time in a well-formed file, is refused.
         QTemporaryDir dir;
         const fs::path good = matFile(dir, "layout.mat", [](mat_t* mat) {
             writeCellArray(mat, "train", {trial(10, 1.0)});
@@ -388,32 +397,6 @@ private slots:
             const QString e = kwtest::inputErrorOf([&] { (void)koopman::loadSession(file); });
             QVERIFY2(e.contains(b.message), qPrintable(e + "  [expected: " + b.message + "]"));
         }
-    }
-
-    void anUncompressedFunctionHandleIsRefusedBeforeMatio() {
-        // fuzz_mat: a v6 file whose first variable is a function handle of two structs.
-        // libmatio 1.5 reads the parts as variables, then frees them with free(): a leak on
-        // every load. Refused by the structure check, naming what to do instead.
-        const fs::path file =
-            kwtest::dataDir() / "bad" / "fuzz" / "mat" / "uncompressed-function-handle.mat";
-        const QString m = kwtest::inputErrorOf([&] { (void)koopman::loadSession(file); });
-        QVERIFY2(m.contains("uncompressed-function-handle.mat") &&
-                     m.contains("function handle saved uncompressed (-v6)") &&
-                     m.contains("save the file with -v7"),
-                 qPrintable(m));
-    }
-
-    void anObjectsNameMustFitTheFile() {
-        // fuzz_mat: a v6 MATLAB object (class 17) whose name declares 4.2 GB. The structure
-        // check skipped objects; matio reserved the name and touched it (4.1 GB resident,
-        // 14.5 s in a release build).
-        const fs::path file =
-            kwtest::dataDir() / "bad" / "fuzz" / "mat" / "object-with-a-4gb-name.mat";
-        const QString m = kwtest::inputErrorOf([&] { (void)koopman::loadSession(file); });
-        QVERIFY2(m.contains("object-with-a-4gb-name.mat") &&
-                     m.contains("a data element claims 4227858437 bytes") &&
-                     m.contains("the file is damaged"),
-                 qPrintable(m));
     }
 
     void withoutALevelFiveHeaderIsRefusedBeforeMatio() {

@@ -1,17 +1,26 @@
 // Keyboard access, offscreen: every menu title and every menu entry has a mnemonic, unique in
 // its menu; no two actions or shortcuts share a key sequence; the frequent actions have
-// shortcuts; the View menu reaches every plot tab and every panel.
+// shortcuts; the View menu reaches every plot tab and every panel; Esc is the emergency stop
+// except where it closes a popup.
 #include "gui/MainWindow.h"
 #include "gui/ViewMenu.h"
 #include "gui/panels/PlotsPanel.h"
 #include "registry/PluginRegistry.h"
 
+#ifdef KW_HAVE_SERIAL
+#include "gui/serial/SerialPanel.h"
+#endif
+
 #include <QAction>
+#include <QApplication>
+#include <QComboBox>
 #include <QDockWidget>
 #include <QMenu>
 #include <QMenuBar>
 #include <QShortcut>
+#include <QSignalSpy>
 #include <QTabWidget>
+#include <QTableView>
 #include <QtTest>
 
 #include <map>
@@ -134,6 +143,39 @@ private slots:
             QVERIFY(dock->isVisible());
         }
         QVERIFY(docks >= 4);
+    }
+
+    // Esc is the emergency stop from anywhere in the window — but Esc that closes an open
+    // list (a combo box's popup has the keyboard) only closes it: a recording going on must
+    // not end because a list was dismissed.
+    void escapeStopsTheRigUnlessItClosesAPopup() {
+#ifdef KW_HAVE_SERIAL
+        window_->activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(window_.get()));
+        auto* serial = window_->findChild<kw::SerialPanel*>(QStringLiteral("serialPanel"));
+        QVERIFY(serial);
+        QSignalSpy said(serial, &kw::SerialPanel::message);
+        auto* table = window_->findChild<QTableView*>();
+        QVERIFY(table);
+        table->setFocus();
+        QTest::keyClick(table, Qt::Key_Escape);
+        QCOMPARE(said.count(), 1);
+        QVERIFY2(said.at(0).at(0).toString().contains(QStringLiteral("EMERGENCY STOP")),
+                 qPrintable(said.at(0).at(0).toString()));
+
+        QComboBox* combo = nullptr;
+        for (QComboBox* c : window_->findChildren<QComboBox*>())
+            if (!combo && c->isVisible() && c->isEnabled())
+                combo = c;
+        QVERIFY(combo);
+        combo->showPopup();
+        QTRY_VERIFY(QApplication::activePopupWidget());
+        QTest::keyClick(QApplication::activePopupWidget(), Qt::Key_Escape);
+        QTRY_VERIFY(!QApplication::activePopupWidget()); // closed
+        QCOMPARE(said.count(), 1);                        // and nothing more
+#else
+        QSKIP("built without the serial panel");
+#endif
     }
 
     void mnemonicsSkipLettersTaken() {

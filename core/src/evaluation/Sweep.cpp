@@ -6,6 +6,7 @@
 #include "koopman/evaluation/MemoryBudget.h"
 #include "koopman/evaluation/ParallelFor.h"
 #include "koopman/models/BlasThreads.h"
+#include "koopman/models/GramShare.h"
 
 #include <algorithm>
 #include <chrono>
@@ -239,6 +240,35 @@ std::vector<CellTask> tasksOf(const std::vector<PlannedCell>& planned) {
         return planned[a.cell].work > planned[b.cell].work;
     });
     return tasks;
+}
+
+/// The GramShare key of each task ("" for none): a cell's fit without its λ — the same
+/// basis, degree, model and delays, and the same part (the hold-out fit scales its data
+/// differently from the refit) — when at least two fits of the sweep have it.
+std::vector<std::string> gramShareKeys(const std::vector<SweepCell>& cells,
+                                       const std::vector<PlannedCell>& planned,
+                                       const std::vector<CellTask>& tasks, GramShare& share) {
+    std::vector<std::string> keys(tasks.size());
+    std::map<std::string, int> users;
+    for (std::size_t k = 0; k < tasks.size(); ++k) {
+        const SweepCell& c = cells[tasks[k].cell];
+        if (c.baseline || !planned[tasks[k].cell].refusal.empty())
+            continue;
+        std::ostringstream key;
+        key << c.basis << '/' << c.model << '/' << c.degree << '/' << c.delays << '/'
+            << static_cast<int>(tasks[k].part);
+        keys[k] = key.str();
+        ++users[keys[k]];
+    }
+    for (std::string& key : keys) {
+        const auto it = users.find(key);
+        if (it == users.end() || it->second < 2)
+            key.clear();
+    }
+    for (const auto& [key, count] : users)
+        if (count >= 2)
+            share.expect(key, count);
+    return keys;
 }
 
 /// What the progress weighs a cell by: a refused cell ends at once, so it is no work.
@@ -478,6 +508,9 @@ SweepResult runSweepWithStatus(const Session& session, const SweepRequest& reque
     for (const CellTask& t : tasks)
         ++partsLeft[t.cell];
     std::vector<FitOutcome> holdOut(result.cells.size()); // the hold-out fits, until merged
+    // The fits of a cell that differ only in λ stream one Gram (GramShare.h).
+    GramShare grams;
+    std::vector<std::string> gramKeys = gramShareKeys(result.cells, planned, tasks, grams);
     SweepStatus status;
     status.total = static_cast<int>(result.cells.size());
     for (const PlannedCell& p : planned)
@@ -498,6 +531,8 @@ SweepResult runSweepWithStatus(const Session& session, const SweepRequest& reque
             }
             FitRequest fit = fitRequestOf(cell, request, share.rate);
             fit.part = task.part;
+            const GramShareScope gramScope(gramKeys[position].empty() ? nullptr : &grams,
+                                           gramKeys[position]);
             FitOutcome outcome = guardedFit(session, fit, plugins, budget, cancel);
 
             const std::lock_guard<std::mutex> lock(mutex);
@@ -544,6 +579,7 @@ SweepResult runSweepWithStatus(const Session& session, const SweepRequest& reque
                 finished.push_back(std::move(result.cells[i]));
         result.cells = std::move(finished);
     }
+    result.gramsShared = grams.reused();
     result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
     return result;
 }

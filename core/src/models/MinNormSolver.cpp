@@ -3,6 +3,7 @@
 #include "koopman/Error.h"
 #include "koopman/models/Blas.h"
 #include "koopman/models/FitProgress.h"
+#include "koopman/models/GramShare.h"
 
 #include <Eigen/Cholesky>
 
@@ -51,10 +52,16 @@ void recordSpectrum(const Vector& lambda, RegressionDiagnostics& diagnostics) {
         }
 }
 
-/// A ridge solve never decomposes the Gram; its eigenvalues alone (no vectors) for the record.
-void recordRidgeSpectrum(const Matrix& gram, RegressionDiagnostics& diagnostics) {
-    Vector lambda;
-    if (blas::symmetricEigenvalues(Matrix(gram), lambda))
+/// A ridge solve never decomposes the Gram; its eigenvalues alone (no vectors) for the record,
+/// computed once for the fits sharing `shared` (then of one Gram, whatever their λ).
+void recordRidgeSpectrum(const Matrix& gram, RegressionDiagnostics& diagnostics,
+                         const SharedGram* shared) {
+    const auto compute = [&gram] {
+        Vector lambda;
+        return blas::symmetricEigenvalues(Matrix(gram), lambda) ? lambda : Vector();
+    };
+    const Vector lambda = shared ? shared->eigenvalues(compute) : compute();
+    if (lambda.size() == gram.rows())
         recordSpectrum(lambda, diagnostics);
 }
 
@@ -87,7 +94,9 @@ bool needsDependentScan(const RegressionDiagnostics& d) {
     return d.rank < d.columns || d.conditionNumber() > kNearSingularCondition;
 }
 
-Matrix fitGramForm(const RegressionProblem& problem, const LeastSquaresOptions& options) {
+/// RᵀR, RᵀT and (with diagnostics) R's column ranges, streamed block by block.
+std::shared_ptr<SharedGram> streamGram(const RegressionProblem& problem,
+                                       const LeastSquaresOptions& options) {
     GramAccumulator acc(problem.regressorDim(), problem.targetDim(), options.update);
     ColumnRanges ranges(options.diagnostics ? problem.regressorDim() : 0);
     Matrix r;
@@ -102,17 +111,47 @@ Matrix fitGramForm(const RegressionProblem& problem, const LeastSquaresOptions& 
         if (options.diagnostics)
             ranges.add(r);
     }
+    auto streamed = std::make_shared<SharedGram>();
+    streamed->rows = problem.rows();
+    streamed->gram = acc.gram();
+    streamed->cross = acc.cross();
+    if (options.diagnostics)
+        streamed->ranges = std::move(ranges);
+    return streamed;
+}
+
+/// The Gram a fit of the thread's GramShareScope stored, when it is this problem's: the same
+/// shape and, for a fit that keeps diagnostics, with R's column ranges.
+std::shared_ptr<const SharedGram> sharedGramFor(const RegressionProblem& problem,
+                                                const LeastSquaresOptions& options) {
+    const GramShareScope* scope = GramShareScope::current();
+    if (!scope)
+        return nullptr;
+    return scope->share()->take(scope->key(), [&](const SharedGram& g) {
+        return g.rows == problem.rows() && g.gram.rows() == problem.regressorDim() &&
+               g.cross.cols() == problem.targetDim() && (!options.diagnostics || g.ranges);
+    });
+}
+
+Matrix fitGramForm(const RegressionProblem& problem, const LeastSquaresOptions& options) {
+    std::shared_ptr<const SharedGram> normal = sharedGramFor(problem, options);
+    if (!normal) {
+        std::shared_ptr<SharedGram> streamed = streamGram(problem, options);
+        if (const GramShareScope* scope = GramShareScope::current())
+            scope->share()->store(scope->key(), streamed);
+        normal = std::move(streamed);
+    }
     throwIfCancelled(options.cancel);
     const FitProgressStage solving("solving"); // one LAPACK call: no progress inside it
+    const Matrix& gram = normal->gram;
     RegressionDiagnostics* d = options.diagnostics;
     if (!d)
-        return solveGram(acc.gram(), acc.cross(), options.ridge).transpose();
+        return solveGram(gram, normal->cross, options.ridge).transpose();
     *d = RegressionDiagnostics{};
     d->rows = problem.rows();
     d->columns = problem.regressorDim();
-    const Matrix gram = acc.gram();
-    Matrix w = solveGram(gram, acc.cross(), options.ridge, d).transpose();
-    ranges.report(options.interceptColumn, *d);
+    Matrix w = solveGram(gram, normal->cross, options.ridge, d, normal.get()).transpose();
+    normal->ranges->report(options.interceptColumn, *d);
     if (needsDependentScan(*d) && d->columns <= kDependentScanMaxColumns)
         d->dependentColumns = dependentColumns(gram, kGramEigenvalueCutoff * d->largestEigenvalue,
                                                kDiagnosticsNamedColumns);
@@ -197,6 +236,11 @@ Matrix fitKernelForm(const RegressionProblem& problem, const LeastSquaresOptions
 
 Matrix solveGram(const Matrix& gram, const Matrix& cross, double ridge,
                  RegressionDiagnostics* diagnostics) {
+    return solveGram(gram, cross, ridge, diagnostics, nullptr);
+}
+
+Matrix solveGram(const Matrix& gram, const Matrix& cross, double ridge,
+                 RegressionDiagnostics* diagnostics, const SharedGram* shared) {
     if (gram.rows() != gram.cols() || gram.rows() != cross.rows())
         throw NumericalError("solveGram: a " + std::to_string(gram.rows()) + " x " +
                              std::to_string(gram.cols()) + " Gram does not match a " +
@@ -210,7 +254,7 @@ Matrix solveGram(const Matrix& gram, const Matrix& cross, double ridge,
         diagnostics->ridge = ridge;
     if (ridge > 0.0) {
         if (diagnostics)
-            recordRidgeSpectrum(gram, *diagnostics);
+            recordRidgeSpectrum(gram, *diagnostics, shared);
         return solveRidge(gram, cross, ridge);
     }
     return solveMinNorm(gram, cross, diagnostics);

@@ -4,6 +4,7 @@
 #include "TestSupport.h"
 #include "koopman/Error.h"
 #include "koopman/models/GramAccumulator.h"
+#include "koopman/models/GramShare.h"
 #include "koopman/models/MinNormSolver.h"
 
 #include <QObject>
@@ -127,6 +128,66 @@ private slots:
         QVERIFY((syrk.gram() - exact).norm() <= 1e-13 * exact.norm());
         QVERIFY((gemm.gram() - exact).norm() <= 1e-13 * exact.norm());
         QVERIFY((syrk.cross() - r.transpose() * t).norm() <= 1e-13 * syrk.cross().norm());
+    }
+
+    // Fits of one problem at several λ in a GramShareScope stream the Gram once and give the
+    // bits, diagnostics included, of fits that stream their own; the share keeps the Gram
+    // for as many fits as announced, and never hands it to another problem's fit.
+    void fitsOfOneProblemShareItsGram() {
+        Matrix r = Matrix::Random(300, 12);
+        r.col(11) = r.col(3); // a dependent column, so the diagnostics have something to say
+        const Matrix t = Matrix::Random(300, 2);
+        const DenseProblem p(r, t);
+        const auto fit = [&p](double ridge, RegressionDiagnostics& d) {
+            LeastSquaresOptions o;
+            o.form = LeastSquaresForm::Gram;
+            o.ridge = ridge;
+            o.blockRows = 64;
+            o.diagnostics = &d;
+            return fitLeastSquares(p, o);
+        };
+        const std::vector<double> ridges{0.0, 1e-3, 1.0};
+        GramShare share;
+        share.expect("cell", int(ridges.size()));
+        for (const double ridge : ridges) {
+            RegressionDiagnostics alone;
+            RegressionDiagnostics shared;
+            const Matrix own = fit(ridge, alone);
+            const GramShareScope scope(&share, "cell");
+            const Matrix w = fit(ridge, shared);
+            QVERIFY(w == own); // bit for bit
+            QCOMPARE(shared.rank, alone.rank);
+            QCOMPARE(shared.largestEigenvalue, alone.largestEigenvalue);
+            QCOMPARE(shared.smallestKeptEigenvalue, alone.smallestKeptEigenvalue);
+            QCOMPARE(shared.dependentColumns, alone.dependentColumns);
+        }
+        QCOMPARE(share.stored(), 1);
+        QCOMPARE(share.reused(), 2);
+        // All three announced fits took it: the share holds it no longer.
+        {
+            const GramShareScope scope(&share, "cell");
+            RegressionDiagnostics d;
+            (void)fit(0.5, d);
+        }
+        QCOMPARE(share.stored(), 1);
+        QCOMPARE(share.reused(), 2);
+        // Another problem under a key that holds a Gram streams its own.
+        share.expect("other", 2);
+        {
+            const GramShareScope scope(&share, "other");
+            RegressionDiagnostics d;
+            (void)fit(0.0, d);
+        }
+        const DenseProblem narrower(r.leftCols(5), t);
+        LeastSquaresOptions o;
+        o.form = LeastSquaresForm::Gram;
+        Matrix w;
+        {
+            const GramShareScope scope(&share, "other");
+            w = fitLeastSquares(narrower, o);
+        }
+        QVERIFY(w == fitLeastSquares(narrower, o));
+        QCOMPARE(share.reused(), 2);
     }
 
     void cancelStopsBetweenBlocks() {

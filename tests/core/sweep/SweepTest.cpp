@@ -144,7 +144,11 @@ private slots:
         QCOMPARE(QString::fromStdString(result.cells[1].label()),
                  QStringLiteral("monomial/bilinear degree=1 λ=0.0001 d=1"));
         QCOMPARE(result.toJson()["request"]["ridges"].size(), std::size_t(4));
-        // Each cell is the fit of its own λ, validation included.
+        // The cells of one degree and its four λ stream one Gram per fit part (the refit,
+        // the hold-out fit): 2 degrees x 2 parts x 3 fits that took it.
+        QCOMPARE(result.gramsShared, 2 * 2 * 3);
+        // Each cell is the fit of its own λ, validation included: the same bits as the fit
+        // alone, which streams its own Gram.
         const SweepCell* best = nullptr;
         for (const auto& c : result.cells) {
             if (c.baseline)
@@ -157,6 +161,10 @@ private slots:
             fit.config.ridge = c.ridge;
             fit.validationFraction = r.validationFraction;
             const auto alone = koopman::runFit(session_, fit, lookup_);
+            SweepCell twin = c;
+            twin.outcome = alone;
+            QCOMPARE(withoutTimes(result.cellJson(c)).dump(),
+                     withoutTimes(result.cellJson(twin)).dump());
             QCOMPARE(c.validationNrmse().has_value(),
                      alone.validation && alone.validation->status == FitStatus::Ok &&
                          alone.validation->nrmse.has_value());

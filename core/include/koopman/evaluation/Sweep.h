@@ -90,6 +90,9 @@ struct SweepResult {
     bool cancelled = false;  ///< true when the cancel flag stopped it (cells are then partial)
     std::size_t totalCells = 0; ///< cells of the whole grid (more than `cells` for a shard)
     double seconds = 0.0;    ///< wall time of the whole sweep
+    /// Fits that took the Gram a fit of the same cell at another λ streamed (GramShare.h)
+    /// instead of streaming their own.
+    int gramsShared = 0;
 
     /// The baseline cell with `delays` delays, or null.
     [[nodiscard]] const SweepCell* baselineFor(int delays) const;

@@ -22,6 +22,11 @@ inline constexpr double kGramEigenvalueCutoff = 1e-14;
 /// eigenvalues (for a ridge solve from an extra eigenvalues-only decomposition).
 [[nodiscard]] Matrix solveGram(const Matrix& gram, const Matrix& cross, double ridge,
                                RegressionDiagnostics* diagnostics = nullptr);
+struct SharedGram;
+/// The same, for a Gram several fits share: a ridge solve's eigenvalues for the record are
+/// computed once for all of them (`shared` holds them; null: as above).
+[[nodiscard]] Matrix solveGram(const Matrix& gram, const Matrix& cross, double ridge,
+                               RegressionDiagnostics* diagnostics, const SharedGram* shared);
 
 /// Which normal equations a streamed fit forms.
 enum class LeastSquaresForm {

@@ -218,9 +218,17 @@ void ControlTab::buildUi() {
     stop_ = new QPushButton(tr("Stop"), this);
     stop_->setObjectName(QStringLiteral("controlStop"));
     stop_->setToolTip(tr("Ends the run now; it is kept (the emergency stop still sends SAFE)"));
+    // In a laptop's dock the setup and a readable plot do not fit one above the other: after
+    // a run the page shows the run's plot, and this button the setup in its place.
+    setupToggle_ = new QPushButton(tr("Setup"), this);
+    setupToggle_->setObjectName(QStringLiteral("controlSetupToggle"));
+    setupToggle_->setCheckable(true);
+    setupToggle_->setToolTip(tr("Shows the run's setup in place of the last run's plot"));
+    setupToggle_->setVisible(false); // nothing to show in its place before the first run
     auto* buttons = new QHBoxLayout;
     buttons->addWidget(start_, 1);
     buttons->addWidget(stop_, 1);
+    buttons->addWidget(setupToggle_);
     buttons->setContentsMargins(2, 0, 2, 0);
     page->addLayout(buttons);
     problemLabel_ = new ElidedLabel(1, this); // the whole reason in its tooltip
@@ -235,6 +243,10 @@ void ControlTab::buildUi() {
     // setup needs to show all its rows at once in a laptop's dock.
     plot_->setVisible(false);
     result_->setVisible(false);
+    connect(setupToggle_, &QPushButton::toggled, this, [this](bool setup) {
+        setupArea_->setVisible(setup);
+        plot_->setVisible(!setup);
+    });
 
     connect(chooser_, &ModelChooser::modelChanged, this, &ControlTab::loadModel);
     connect(chooser_, &ModelChooser::horizonChanged, this, &ControlTab::check);
@@ -345,9 +357,10 @@ void ControlTab::setPanelState(bool canStart, bool recording) {
          std::initializer_list<QWidget*>{chooser_, referenceBox_, openReference_, q_, r_, s_,
                                          settle_, duration_, yMin_, yMax_, session_, run_})
         w->setEnabled(!recording);
-    // During its run the setup is read-only: its room goes to the plot (a laptop's dock has
-    // no room for both).
-    setupArea_->setVisible(!(recording && mine_));
+    // During its run the setup is read-only: the page shows the plot.
+    if (recording && mine_)
+        setupToggle_->setChecked(false);
+    setupToggle_->setEnabled(!(recording && mine_));
 }
 
 double ControlTab::samplePeriod() const {
@@ -552,8 +565,11 @@ void ControlTab::start() {
     for (const auto& c : model_->outputs)
         names << QString::fromStdString(c.name);
     const double ts = samplePeriod();
-    plot_->setVisible(true);
     result_->setVisible(true);
+    setupToggle_->setVisible(true);
+    setupToggle_->setChecked(false);
+    setupArea_->setVisible(false); // (when the toggle was unchecked already)
+    plot_->setVisible(true);
     plot_->startRun(
         names, rig_.outputs.empty() ? QString() : QString::fromStdString(rig_.outputs.front().unit),
         reference_.values, ts, std::lround(plan.duration / ts));

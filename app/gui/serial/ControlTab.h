@@ -110,6 +110,7 @@ private:
     QLineEdit* run_ = nullptr;
     QPushButton* start_ = nullptr;
     QPushButton* stop_ = nullptr;
+    QPushButton* setupToggle_ = nullptr; ///< after a run: the setup or the run's plot
     ElidedLabel* problemLabel_ = nullptr; ///< why Start is not offered, or what it will do
     ElidedLabel* result_ = nullptr;       ///< the last run's tracking NRMSE and solve times
     ControlPlot* plot_ = nullptr;

@@ -145,13 +145,22 @@ private slots:
         auto* start = tab->findChild<QPushButton*>(QStringLiteral("controlStart"));
         QTRY_VERIFY_WITH_TIMEOUT(start->isEnabled(), 5000);
         QTest::mouseClick(start, Qt::LeftButton);
-        // While it runs the setup is read-only and gives its room to the plot; back after.
+        // While it runs the setup is read-only and gives its room to the plot; after it the
+        // plot stays and "Setup" shows the setup in its place.
         auto* setup = tab->findChild<QWidget*>(QStringLiteral("controlSetup"));
+        auto* toggle = tab->findChild<QPushButton*>(QStringLiteral("controlSetupToggle"));
         QVERIFY(setup && !setup->isVisible());
+        QVERIFY(toggle && toggle->isVisible() && !toggle->isEnabled());
         for (const char* name : {"controlPlot", "controlResult"})
             QVERIFY2(tab->findChild<QWidget*>(QLatin1String(name))->isVisible(), name);
         QTRY_COMPARE_WITH_TIMEOUT(recorded.count(), 2, 20000);
-        QTRY_VERIFY_WITH_TIMEOUT(setup->isVisible(), 2000);
+        QTRY_VERIFY_WITH_TIMEOUT(toggle->isEnabled(), 2000);
+        auto* plotArea = tab->findChild<kw::ControlPlot*>();
+        QVERIFY(!setup->isVisible() && plotArea->isVisible());
+        QTest::mouseClick(toggle, Qt::LeftButton);
+        QVERIFY(setup->isVisible() && !plotArea->isVisible());
+        QTest::mouseClick(toggle, Qt::LeftButton);
+        QVERIFY(!setup->isVisible() && plotArea->isVisible());
         QCOMPARE(recorded.at(1).at(0).toString(), controlFolder);
         QCOMPARE(recorded.at(1).at(1).toString(), QStringLiteral("ctl-01"));
         QVERIFY(recorded.at(1).at(2).toBool());
@@ -285,6 +294,8 @@ private slots:
         QCOMPARE(startsBefore, std::size_t(2));
         QCOMPARE(recorded.count(), 2);
 
+        QTest::mouseClick(toggle, Qt::LeftButton); // the setup again, to change it
+        QVERIFY(setup->isVisible());
         // A KNM (nonlinear in u) is refused with the reason, before Start (when its plugin is
         // built: the fit throws otherwise).
         koopman::FitRequest knm = request;
@@ -389,18 +400,19 @@ private slots:
             QVERIFY2(onScreen(b) && b->width() >= b->minimumSizeHint().width(), name);
         }
         QVERIFY(onScreen(tab->findChild<QLabel*>(QStringLiteral("controlProblem"))));
-        // With a run's plot shown (as after a run) the plot and the setup share the page.
+        // After a run the page shows the plot in the setup's place (as Start does): with the
+        // result line, on screen and tall enough for its axes to be read.
         auto* area = tab->findChild<kw::ControlPlot*>();
         QVERIFY(area);
+        setup->setVisible(false);
         area->setVisible(true);
         auto* result = tab->findChild<QLabel*>(QStringLiteral("controlResult"));
         result->setVisible(true);
         QTest::qWait(50);
         QVERIFY(onScreen(result));
-        QVERIFY2(onScreen(plot) && plot->height() >= 70,
+        QVERIFY2(onScreen(plot) && plot->height() >= 150,
                  qPrintable(QStringLiteral("plot %1 px high").arg(plot->height())));
-        QVERIFY2(onScreen(setup) && setup->height() >= 56,
-                 qPrintable(QString::number(setup->height())));
+        setup->setVisible(true);
         // Scrolling the setup with the wheel over a weight does not change it (unfocused).
         auto* q = tab->findChild<QDoubleSpinBox*>(QStringLiteral("controlQ"));
         QVERIFY(q && !q->hasFocus());

@@ -564,6 +564,19 @@ void ControlTab::start() {
     QStringList names;
     for (const auto& c : model_->outputs)
         names << QString::fromStdString(c.name);
+    mine_ = true;
+    emit startRequested(plan); // the panel starts it now, or does not (then it is not ready)
+    if (!panelRecording_) {
+        // Nothing was sent: the page stays as it was (the setup, or the last run's plot).
+        mine_ = false;
+        // Not a problem_ of the setup: Start stays usable for when the rig is ready again.
+        problemLabel_->setFullText(
+            tr("The rig is not ready for a run: %1 was not started.").arg(run_->text()));
+        problemLabel_->setStyleSheet(QStringLiteral("QLabel { color: #b00020; }"));
+        setPanelState(canStart_, panelRecording_);
+        return;
+    }
+    // The recorder starts on its own thread (queued), so no sample comes before this.
     const double ts = samplePeriod();
     result_->setVisible(true);
     setupToggle_->setVisible(true);
@@ -577,12 +590,6 @@ void ControlTab::start() {
     problemLabel_->setStyleSheet(QString());
     problemLabel_->setFullText(tr("%1 runs on %2: Stop (or the emergency stop) ends it, kept.")
                                    .arg(run_->text(), rigPath_));
-    mine_ = true;
-    emit startRequested(plan); // the panel starts it now, or does not (then it is not ready)
-    if (!panelRecording_) {
-        mine_ = false;
-        result_->setFullText(tr("The rig is not ready for a run."));
-    }
     setPanelState(canStart_, panelRecording_);
 }
 

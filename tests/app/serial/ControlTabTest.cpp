@@ -144,13 +144,26 @@ private slots:
 
         auto* start = tab->findChild<QPushButton*>(QStringLiteral("controlStart"));
         QTRY_VERIFY_WITH_TIMEOUT(start->isEnabled(), 5000);
+        auto* setup = tab->findChild<QWidget*>(QStringLiteral("controlSetup"));
+        auto* toggle = tab->findChild<QPushButton*>(QStringLiteral("controlSetupToggle"));
+        QVERIFY(setup && toggle);
+        // A panel that does not start the run (here: it does not hear the request) leaves the
+        // page as it was and says so; Start stays usable.
+        tab->blockSignals(true);
+        QTest::mouseClick(start, Qt::LeftButton);
+        tab->blockSignals(false);
+        QVERIFY2(problem->text().startsWith(QStringLiteral("The rig is not ready for a run")),
+                 qPrintable(problem->text()));
+        // (isVisibleTo: the panel may show another of its pages meanwhile)
+        QVERIFY(setup->isVisibleTo(tab) && !toggle->isVisibleTo(tab));
+        for (const char* name : {"controlPlot", "controlResult"})
+            QVERIFY2(!tab->findChild<QWidget*>(QLatin1String(name))->isVisibleTo(tab), name);
+        QVERIFY(start->isEnabled());
         QTest::mouseClick(start, Qt::LeftButton);
         // While it runs the setup is read-only and gives its room to the plot; after it the
         // plot stays and "Setup" shows the setup in its place.
-        auto* setup = tab->findChild<QWidget*>(QStringLiteral("controlSetup"));
-        auto* toggle = tab->findChild<QPushButton*>(QStringLiteral("controlSetupToggle"));
-        QVERIFY(setup && !setup->isVisible());
-        QVERIFY(toggle && toggle->isVisible() && !toggle->isEnabled());
+        QVERIFY(!setup->isVisible());
+        QVERIFY(toggle->isVisible() && !toggle->isEnabled());
         for (const char* name : {"controlPlot", "controlResult"})
             QVERIFY2(tab->findChild<QWidget*>(QLatin1String(name))->isVisible(), name);
         QTRY_COMPARE_WITH_TIMEOUT(recorded.count(), 2, 20000);

@@ -10,6 +10,7 @@
 #include <QCommandLineParser>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -79,7 +80,10 @@ std::string unitOf(const koopman::Channel& c) {
 
 void printModes(const koopman::ModelAnalysis& a) {
     if (!a.hasStateMatrix) {
-        std::printf("No state matrix: %s\n", a.note.c_str());
+        // The note says why there is none ("… with no state matrix …"), as a sentence.
+        std::string why = a.note.empty() ? std::string("no state matrix") : a.note;
+        why[0] = char(std::toupper(static_cast<unsigned char>(why[0])));
+        std::printf("%s\n", why.c_str());
         return;
     }
     std::printf("State matrix: %s, order %lld; spectral radius %.6g, %d mode(s) outside the unit "

@@ -47,11 +47,12 @@ StateMatrices stateMatricesOf(const Model& model) {
         return out;
     }
     if (dynamic_cast<const KoopmanNonlinearModel*>(&model)) {
-        out.reason = "no state matrix: the KNM re-lifts W psi([zeta; u]) every step, a nonlinear "
-                     "map (no eigenvalues, no frequency response)";
+        // Said as a sentence of its own: the CLI and the GUI put it after their own words.
+        out.reason = "the KNM re-lifts W psi([zeta; u]) every step, a nonlinear map with no "
+                     "state matrix (no eigenvalues, no frequency response)";
         return out;
     }
-    out.reason = "no state matrix: model '" + model.id() + "' is not one the analysis knows";
+    out.reason = "no state matrix is known for model '" + model.id() + "'";
     return out;
 }
 

@@ -289,7 +289,9 @@ private slots:
         QCOMPARE(a["sample_time_source"].get<std::string>(), std::string("model"));
         const CliResult text = runCli({QStringLiteral("analyze"), model});
         QCOMPARE(text.exitCode, 0);
-        QVERIFY(text.out.contains(QStringLiteral("No state matrix")));
+        // Said once, as a sentence (it used to read "No state matrix: no state matrix: …").
+        QVERIFY2(text.out.contains(QStringLiteral("\nThe KNM re-lifts")), qPrintable(text.out));
+        QCOMPARE(text.out.count(QStringLiteral("no state matrix"), Qt::CaseInsensitive), 1);
     }
 
     void customGridAndBadInput() {

@@ -30,14 +30,35 @@ QString name(const koopman::Channel& c) {
     return QString::fromStdString(c.name);
 }
 
-/// A line of text in the middle of an axis rect (for "no frequency response: …").
+/// `text` broken at spaces into lines of at most `width` characters (a longer word stays whole).
+QString wrapped(const QString& text, int width) {
+    QStringList lines;
+    QString line;
+    for (const QString& word : text.split(QLatin1Char(' '), Qt::SkipEmptyParts)) {
+        if (!line.isEmpty() && line.size() + 1 + word.size() > width) {
+            lines << line;
+            line.clear();
+        }
+        line += (line.isEmpty() ? QString() : QStringLiteral(" ")) + word;
+    }
+    if (!line.isEmpty())
+        lines << line;
+    return lines.join(QLatin1Char('\n'));
+}
+
+/// Text in the middle of an axis rect (for "no frequency response: …"), wrapped: a note such as
+/// a KNM's is a sentence, and one line of it was cut at both edges of the square pole plot
+/// (about 210 px wide in the Analysis tab at 1366×768).
 void centreText(QCustomPlot* plot, QCPAxisRect* rect, const QString& text) {
     auto* item = new QCPItemText(plot);
     item->setClipAxisRect(rect);
     item->position->setType(QCPItemPosition::ptAxisRectRatio);
     item->position->setAxisRect(rect);
     item->position->setCoords(0.5, 0.5);
-    item->setText(text);
+    item->setText(wrapped(text, 28));
+    item->setTextAlignment(Qt::AlignCenter);
+    item->setBrush(QBrush(Qt::white)); // over the unit circle and the grid, still legible
+    item->setPadding(QMargins(4, 2, 4, 2));
     item->setColor(QColor(90, 90, 90));
 }
 

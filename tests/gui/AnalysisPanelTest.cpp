@@ -96,6 +96,19 @@ private slots:
         QCOMPARE(analysis->modeTable()->rowCount(), 0);
         QVERIFY(analysis->findChild<QLabel*>()->text().contains(QStringLiteral("no state matrix")));
         QVERIFY(analysis->current()->horizon); // the horizon curve applies to every model
+        // The pole and Bode plots say why in their middle, wrapped to fit the square pole plot
+        // (one line of the note was cut at both of its edges): the whole note, no line over 28.
+        const QString note = QString::fromStdString(analysis->current()->note);
+        const QList<QCustomPlot*> plots = analysis->plots();
+        for (QCustomPlot* plot : {plots.at(0), plots.at(1)}) {
+            QCPItemText* text = nullptr;
+            for (int i = 0; i < plot->itemCount() && !text; ++i)
+                text = qobject_cast<QCPItemText*>(plot->item(i));
+            QVERIFY(text);
+            QCOMPARE(text->text().split(QLatin1Char('\n')).join(QLatin1Char(' ')), note);
+            for (const QString& line : text->text().split(QLatin1Char('\n')))
+                QVERIFY2(line.size() <= 28, qPrintable(line));
+        }
     }
 };
 

@@ -122,23 +122,50 @@ std::shared_ptr<SharedGram> streamGram(const RegressionProblem& problem,
 
 /// The Gram a fit of the thread's GramShareScope stored, when it is this problem's: the same
 /// shape and, for a fit that keeps diagnostics, with R's column ranges.
+/// `streamHere`: this fit streams the key's Gram for the others (then stores or abandons it).
 std::shared_ptr<const SharedGram> sharedGramFor(const RegressionProblem& problem,
-                                                const LeastSquaresOptions& options) {
+                                                const LeastSquaresOptions& options,
+                                                bool* streamHere) {
     const GramShareScope* scope = GramShareScope::current();
     if (!scope)
         return nullptr;
-    return scope->share()->take(scope->key(), [&](const SharedGram& g) {
-        return g.rows == problem.rows() && g.gram.rows() == problem.regressorDim() &&
-               g.cross.cols() == problem.targetDim() && (!options.diagnostics || g.ranges);
-    });
+    return scope->share()->take(
+        scope->key(),
+        [&](const SharedGram& g) {
+            return g.rows == problem.rows() && g.gram.rows() == problem.regressorDim() &&
+                   g.cross.cols() == problem.targetDim() && (!options.diagnostics || g.ranges);
+        },
+        streamHere);
 }
 
+/// Abandons the key's Gram unless it was stored: an exception (a cancel) while streaming must
+/// not leave the fits that wait for it waiting.
+class StreamingFor {
+public:
+    explicit StreamingFor(bool streaming) : scope_(streaming ? GramShareScope::current() : nullptr) {}
+    ~StreamingFor() {
+        if (scope_)
+            scope_->share()->abandon(scope_->key());
+    }
+    StreamingFor(const StreamingFor&) = delete;
+    StreamingFor& operator=(const StreamingFor&) = delete;
+    void store(std::shared_ptr<const SharedGram> gram) {
+        if (scope_)
+            scope_->share()->store(scope_->key(), std::move(gram));
+        scope_ = nullptr;
+    }
+
+private:
+    const GramShareScope* scope_;
+};
+
 Matrix fitGramForm(const RegressionProblem& problem, const LeastSquaresOptions& options) {
-    std::shared_ptr<const SharedGram> normal = sharedGramFor(problem, options);
+    bool streamHere = false;
+    std::shared_ptr<const SharedGram> normal = sharedGramFor(problem, options, &streamHere);
     if (!normal) {
+        StreamingFor streaming(streamHere);
         std::shared_ptr<SharedGram> streamed = streamGram(problem, options);
-        if (const GramShareScope* scope = GramShareScope::current())
-            scope->share()->store(scope->key(), streamed);
+        streaming.store(streamed);
         normal = std::move(streamed);
     }
     throwIfCancelled(options.cancel);

@@ -11,6 +11,8 @@
 #include <QtTest>
 
 #include <atomic>
+#include <memory>
+#include <thread>
 
 using namespace koopman;
 
@@ -128,6 +130,37 @@ private slots:
         QVERIFY((syrk.gram() - exact).norm() <= 1e-13 * exact.norm());
         QVERIFY((gemm.gram() - exact).norm() <= 1e-13 * exact.norm());
         QVERIFY((syrk.cross() - r.transpose() * t).norm() <= 1e-13 * syrk.cross().norm());
+    }
+
+    // Two fits of one key side by side: the first to ask streams, the second waits for its
+    // store and takes it (no Gram streamed twice: a sweep's count of shared Grams does not
+    // depend on which fits ran at once); after an abandon the waiting fit streams instead.
+    void aTwinWaitsForTheStreamingFit() {
+        for (bool stores : {true, false}) {
+            GramShare share;
+            share.expect("k", 2);
+            const auto any = [](const SharedGram&) { return true; };
+            bool first = false;
+            QVERIFY(!share.take("k", any, &first));
+            QVERIFY(first);
+            std::atomic<bool> took{false};
+            bool second = true;
+            std::shared_ptr<const SharedGram> got;
+            std::thread twin([&] {
+                got = share.take("k", any, &second);
+                took = true;
+            });
+            QTest::qWait(100);
+            QVERIFY(!took); // waiting for the first fit's Gram
+            if (stores)
+                share.store("k", std::make_shared<SharedGram>());
+            else
+                share.abandon("k");
+            twin.join();
+            QCOMPARE(bool(got), stores);
+            QCOMPARE(second, !stores); // abandoned: the twin streams it itself
+            QCOMPARE(share.reused(), stores ? 1 : 0);
+        }
     }
 
     // Fits of one problem at several λ in a GramShareScope stream the Gram once and give the

@@ -8,6 +8,7 @@
 #include "koopman/Types.h"
 #include "koopman/models/RegressionDiagnostics.h"
 
+#include <condition_variable>
 #include <functional>
 #include <map>
 #include <memory>
@@ -39,12 +40,18 @@ public:
     /// A key never announced is not shared.
     void expect(const std::string& key, int users);
     /// The Gram stored under `key` when `fits` says it is this fit's problem's, else null;
-    /// counts this fit as one of the key's users either way.
+    /// counts this fit as one of the key's users either way. While another fit of the key
+    /// streams it, waits for that fit's store or abandon (so no Gram is streamed twice).
+    /// `streamHere` (optional) is set when this fit is to stream the key's Gram: it must then
+    /// call store, or abandon if it cannot (an exception, a cancel).
     [[nodiscard]] std::shared_ptr<const SharedGram>
-    take(const std::string& key, const std::function<bool(const SharedGram&)>& fits);
-    /// Stores what the first fit of `key` streamed (a later store of the same key, from a fit
-    /// that ran beside it, is dropped: both streamed the same bits).
+    take(const std::string& key, const std::function<bool(const SharedGram&)>& fits,
+         bool* streamHere = nullptr);
+    /// Stores what the first fit of `key` streamed (a later store of the same key is dropped:
+    /// both streamed the same bits) and wakes the fits that wait for it.
     void store(const std::string& key, std::shared_ptr<const SharedGram> gram);
+    /// The fit that was to stream `key`'s Gram will not: a waiting fit streams it instead.
+    void abandon(const std::string& key);
     /// Grams streamed into the share so far (what the fits of its keys did not repeat).
     [[nodiscard]] int stored() const;
     /// Fits that took a stored Gram instead of streaming their own.
@@ -53,9 +60,11 @@ public:
 private:
     struct Entry {
         int usersLeft = 0;
+        bool streaming = false; ///< a fit of the key is streaming its Gram now
         std::shared_ptr<const SharedGram> gram;
     };
     mutable std::mutex mutex_;
+    std::condition_variable streamed_;
     std::map<std::string, Entry> entries_;
     int stored_ = 0;
     int reused_ = 0;
